@@ -1,7 +1,8 @@
 //! Snapshot of the `quick` profile's tables (issue 3): the shipped studies run at
 //! the quick profile into a fresh temporary folder, and `results.csv`,
 //! `paper_vs_code.csv` and `convergence.csv` of each study are compared with the
-//! committed snapshots in `tests/snapshots/`, every number rounded to
+//! committed snapshots in `tests/snapshots/` (every study in
+//! `verification/studies/`: a new study needs its snapshots committed), every number rounded to
 //! `DIGITS` significant digits (`report::format::round_csv`). Wall times
 //! (`timings.csv`) are not snapshot. With `CI=true` and `INSTA_UPDATE=no`
 //! (`.ci/run`) a changed table fails; accept a deliberate change locally with
@@ -10,6 +11,7 @@
 mod common;
 use twophase_sph::report::format::round_csv;
 use twophase_sph::verify::app::{run, Options};
+use twophase_sph::verify::study::load_studies;
 use twophase_sph::verify::Profile;
 
 /// Significant digits kept in the snapshots.
@@ -33,12 +35,13 @@ fn quick_profile_tables() {
         command: "verify_snapshot test".into(),
     };
     let o = run(&opts).unwrap();
+    let studies: Vec<String> = load_studies(&opts.studies).unwrap().iter().map(|s| s.name().to_string()).collect();
     assert!(o.ran > 0 && o.reused == 0, "every quick run ran fresh in the test's own folder");
     let mut settings = insta::Settings::clone_current();
     settings.set_description(format!("verify --profile quick; every number rounded to {DIGITS} significant digits"));
     settings.set_prepend_module_to_snapshot(false);
     settings.bind(|| {
-        for study in ["dam_break_open", "dam_break_open_single", "laplace", "laplace_correction", "still_water", "still_water_chi", "still_water_chi_sigma", "still_water_table2"] {
+        for study in &studies {
             for table in ["results", "paper_vs_code", "convergence"] {
                 let path = out.join(study).join(format!("{table}.csv"));
                 if table == "convergence" && !path.exists() {

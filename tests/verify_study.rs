@@ -105,10 +105,35 @@ fn names_axes_metrics_and_scales_are_checked() {
 }
 
 #[test]
+fn snapshot_plots_are_checked() {
+    let snap = |body: &str| format!("kind = \"snapshots\"\n{body}");
+    let from = "kind = \"metric_vs_axis\"\nmetric = \"mean_error_26\"\naxis = \"numerics.dx\"";
+    let ok = GOOD.replacen(from, &snap("times = [0.5, 1.0]\nfield = \"p\""), 1);
+    let spec = parse_study(&ok, "study.toml").unwrap();
+    assert_eq!(spec.plot[0].times.as_deref(), Some(&[0.5, 1.0][..]));
+    assert_names(&bad(from, &snap("times = []")), "plot[0].times", "finite times");
+    assert_names(&bad(from, &snap("times = [-1.0]")), "plot[0].times", "finite times");
+    assert_names(&bad(from, &snap("times = [1.0]\nfield = \"colour\"")), "plot[0].field", "colour");
+    assert_names(&bad(from, &snap("times = [1.0]\ntime_scale = \"furlongs\"")), "plot[0].time_scale", "furlongs");
+    assert_names(&bad(from, &snap("times = [1.0]\nmetric = \"mean_error_26\"")), "plot[0]", "no metric");
+    assert_names(&bad(from, &format!("{from}\ntimes = [1.0]")), "plot[0].times", "only snapshots");
+}
+
+#[test]
 fn shipped_studies_load_and_plan_every_profile() {
     let studies = load_studies(&common::repo_path("verification/studies")).unwrap();
     let names: Vec<&str> = studies.iter().map(|s| s.name()).collect();
-    assert_eq!(names, ["dam_break_open", "dam_break_open_single", "laplace", "laplace_correction", "still_water", "still_water_chi", "still_water_chi_sigma", "still_water_table2"]);
+    let mut stems: Vec<String> = std::fs::read_dir(common::repo_path("verification/studies"))
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    stems.sort();
+    assert_eq!(names, stems, "every study file loads, named as its file");
+    for must in ["still_water", "still_water_table2", "laplace", "dam_break_open", "dam_break_walled"] {
+        assert!(names.contains(&must), "{must} is shipped");
+    }
     let sw = studies.iter().position(|s| s.name() == "still_water").unwrap();
     let out = std::path::Path::new("/nonexistent/out");
     let quick = plan_study(&studies[sw], sw, Profile::Quick, out).unwrap();

@@ -6,6 +6,7 @@
 //! runs (one `--set` list each, the run folder named from the overrides), `runner`
 //! runs them (reusing finished runs, `--jobs` in parallel, one progress bar),
 //! `analysis` turns a run's frames into metrics and time series (`result`),
+//! `snapshots` keeps particle pictures at chosen times,
 //! `evaluate` compares them with references and bounds (`summary`), `study_report`
 //! writes each study's tables and plots, `index` the top-level `index.html`, and
 //! `shard` the `--shard I/N` manifests and `verify merge`. `app` ties it together.
@@ -19,6 +20,7 @@ pub mod reference;
 pub mod result;
 pub mod runner;
 pub mod shard;
+pub mod snapshots;
 pub mod study;
 pub mod study_check;
 pub mod study_plots;

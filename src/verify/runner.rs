@@ -88,7 +88,8 @@ fn measure(plan: &RunPlan, study: &Study, profile: Profile, rerun: bool) -> Resu
     let case_json = serde_json::to_value(&plan.case).unwrap_or_default();
     let kind: AnalysisKind = study.spec.study.analysis;
     let make = |summary: RunSummary, fate| -> Result<(RunResult, Fate)> {
-        let measured = kind.analyse(&plan.dir, &plan.case, &summary)?;
+        let mut measured = kind.analyse(&plan.dir, &plan.case, &summary)?;
+        measured.snapshots = super::snapshots::extract(&study.spec, &plan.dir, &plan.case, &summary, &measured)?;
         let code = match fate {
             Fate::Ran => git_commit(),
             _ => RunResult::read(&plan.dir)

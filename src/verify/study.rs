@@ -43,10 +43,17 @@
 //! axis = "numerics.dx"
 //!
 //! [[plot]]
-//! kind = "metric_vs_axis"              # profile | metric_vs_time | metric_vs_axis
+//! kind = "metric_vs_axis"              # profile | profile_overlay | metric_vs_time | metric_vs_axis | snapshots
 //! metric = "mean_error_26"
 //! axis = "numerics.dx"
 //! log = true
+//!
+//! [[plot]]                             # particle pictures at chosen times (Fig. 11)
+//! kind = "snapshots"
+//! times = [1.60, 2.82, 5.29, 7.45]     # in time_scale units (τ) or seconds
+//! time_scale = "tau_per_s"             # also for metric_vs_time: plot against τ
+//! time_label = "τ = t√(2g/C) [-]"
+//! field = "phase"                      # or p, rho, speed, vx, vz
 //! ```
 //!
 //! Unknown fields are errors; every error names the file and the field.
@@ -286,6 +293,9 @@ pub enum PlotKind {
     MetricVsTime,
     /// A metric against a numeric axis, with its point reference if any.
     MetricVsAxis,
+    /// Particle scatter plots at chosen `times`, coloured by `field` (default
+    /// phase), one picture per run with a panel per time (Fig. 11).
+    Snapshots,
 }
 
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -297,6 +307,26 @@ pub struct PlotSpec {
     /// Logarithmic axes (metric_vs_axis).
     #[serde(default)]
     pub log: bool,
+    /// Times of the panels (snapshots), in seconds or in `time_scale` units.
+    pub times: Option<Vec<f64>>,
+    /// A scale of the analysis the time axis is multiplied by (metric_vs_time,
+    /// snapshots): `tau_per_s` plots against τ = t·√(2g/C). Default: seconds.
+    pub time_scale: Option<String>,
+    /// Label with unit of the scaled time axis (default `t·SCALE [-]`).
+    pub time_label: Option<String>,
+    /// Field the snapshots are coloured by (`phase`, `p`, `rho`, `speed`, `vx`, `vz`).
+    pub field: Option<String>,
+}
+
+impl PlotSpec {
+    /// Label of the time axis with its unit.
+    pub fn time_axis_label(&self) -> String {
+        match (&self.time_label, &self.time_scale) {
+            (Some(l), _) => l.clone(),
+            (None, Some(s)) => format!("t·{s} [-]"),
+            (None, None) => "t [s]".into(),
+        }
+    }
 }
 
 /// A loaded, validated study.

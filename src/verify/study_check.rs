@@ -217,6 +217,9 @@ fn check_bounds(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<()> 
     Ok(())
 }
 
+/// Most panels a snapshots plot may ask for.
+pub const MAX_SNAPSHOTS: usize = 12;
+
 fn check_plots(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<()> {
     use super::study::PlotKind;
     let metrics = known_metrics(spec);
@@ -233,10 +236,41 @@ fn check_plots(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<()> {
             ));
         }
     }
+    let scales: Vec<&str> = kind.scales().iter().map(|m| m.name).collect();
     for (k, p) in spec.plot.iter().enumerate() {
         let field = format!("plot[{k}]");
         let metric = p.metric.as_deref();
+        let timed = matches!(p.kind, PlotKind::MetricVsTime | PlotKind::Snapshots);
+        if !timed && (p.time_scale.is_some() || p.time_label.is_some()) {
+            return Err(err(file, format!("{field}.time_scale"), "only metric_vs_time and snapshots plots take a time_scale or time_label"));
+        }
+        if let Some(s) = &p.time_scale {
+            if !scales.contains(&s.as_str()) {
+                return Err(err(file, format!("{field}.time_scale"), format!("`{s}`: a scale of analysis {kind:?} (known: {})", scales.join(", "))));
+            }
+        }
+        if p.kind != PlotKind::Snapshots && (p.times.is_some() || p.field.is_some()) {
+            return Err(err(file, format!("{field}.times"), "only snapshots plots take times or a field"));
+        }
         match p.kind {
+            PlotKind::Snapshots => {
+                if p.metric.is_some() || p.axis.is_some() || p.log {
+                    return Err(err(file, &field, "a snapshots plot takes no metric, axis or log"));
+                }
+                let times = p.times.as_deref().unwrap_or_default();
+                if times.is_empty() || times.len() > MAX_SNAPSHOTS || times.iter().any(|t| !(t.is_finite() && *t >= 0.0)) {
+                    return Err(err(
+                        file,
+                        format!("{field}.times"),
+                        format!("1 to {MAX_SNAPSHOTS} finite times ≥ 0 (seconds, or time_scale units)"),
+                    ));
+                }
+                let f = super::snapshots::field_of(p);
+                if !super::snapshots::FIELDS.iter().any(|(n, _)| *n == f) {
+                    let known: Vec<&str> = super::snapshots::FIELDS.iter().map(|(n, _)| *n).collect();
+                    return Err(err(file, format!("{field}.field"), format!("`{f}`: one of {}", known.join(", "))));
+                }
+            }
             PlotKind::Profile | PlotKind::ProfileOverlay => {
                 if p.metric.is_some() || p.axis.is_some() || p.log {
                     return Err(err(file, &field, "a profile plot takes no metric, axis or log"));

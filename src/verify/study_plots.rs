@@ -1,13 +1,16 @@
 //! A study's SVG plots, as its `[[plot]]` entries ask: the end-time profile of
 //! each run against its reference (pressure vs height against hydrostatic: the
 //! paper's Fig. 5), a time series per run with its reference curve, and a metric
-//! against a sweep axis with the reference table beside it (Table 1).
+//! against a sweep axis with the reference table beside it (Table 1), and particle
+//! snapshots at chosen times (Fig. 11).
 
 use super::evaluate::{curve_points, ref_columns, unit_of};
 use super::study::{PlotKind, PlotSpec};
 use super::study_report::Ctx;
 use crate::error::{Result, SphError};
+use crate::report::format::sig_trim;
 use crate::report::plot::{render_svg, Chart, Series, Style};
+use crate::report::scatter::{phase_colouring, render_scatter, Colouring, Panel, Scatter};
 
 /// Axis labels with units of the case parameters studies sweep.
 const AXIS_LABELS: &[(&str, &str)] = &[
@@ -95,8 +98,17 @@ fn profile_overlay(c: &Ctx) -> Result<Vec<(String, String)>> {
     Ok(vec![(caption, save(c, "profiles_all_runs.svg", &chart)?)])
 }
 
-fn vs_time(c: &Ctx, metric: &str) -> Result<Vec<(String, String)>> {
+/// Factor from seconds to the plot's time unit (1, or the runs' scale).
+fn time_factor(c: &Ctx, spec: &PlotSpec) -> f64 {
+    spec.time_scale
+        .as_ref()
+        .and_then(|s| c.runs.iter().find_map(|r| r.measured.scales.get(s).copied()))
+        .unwrap_or(1.0)
+}
+
+fn vs_time(c: &Ctx, spec: &PlotSpec, metric: &str) -> Result<Vec<(String, String)>> {
     let unit = unit_of(c.study, metric);
+    let k = time_factor(c, spec);
     let mut series: Vec<Series> = c
         .runs
         .iter()
@@ -104,7 +116,7 @@ fn vs_time(c: &Ctx, metric: &str) -> Result<Vec<(String, String)>> {
             let ys = r.measured.series.columns.get(metric).cloned().unwrap_or_default();
             Series {
                 label: format!("this code, {}", r.run),
-                points: r.measured.series.t.iter().copied().zip(ys).collect(),
+                points: r.measured.series.t.iter().map(|t| t * k).zip(ys).collect(),
                 style: Style::LinePoints,
             }
         })
@@ -115,13 +127,14 @@ fn vs_time(c: &Ctx, metric: &str) -> Result<Vec<(String, String)>> {
         let (xs, ys) = curve_points(cr, c.refs, scales);
         series.push(Series {
             label: cr.label.clone(),
-            points: xs.into_iter().zip(ys).collect(),
+            points: xs.into_iter().map(|t| t * k).zip(ys).collect(),
             style: Style::Reference,
         });
     }
+    let x_label = spec.time_axis_label();
     let chart = Chart {
-        title: format!("{metric} vs time"),
-        x_label: "t [s]".into(),
+        title: format!("{metric} vs {}", x_label.split(" [").next().unwrap_or("time")),
+        x_label,
         y_label: format!("{metric} [{unit}]"),
         log_x: false,
         log_y: false,
@@ -187,12 +200,60 @@ fn vs_axis(c: &Ctx, metric: &str, axis: &str, log: bool) -> Result<Vec<(String, 
     )])
 }
 
-fn one(c: &Ctx, p: &PlotSpec) -> Result<Vec<(String, String)>> {
+/// One picture per run with a panel per requested time (Fig. 11).
+fn snapshots(c: &Ctx, index: usize, spec: &PlotSpec) -> Result<Vec<(String, String)>> {
+    let field = super::snapshots::field_of(spec);
+    let unit_label = spec.time_axis_label();
+    let symbol = if spec.time_scale.is_some() { unit_label.split(" [").next().unwrap_or("t").split(" =").next().unwrap_or("t").to_string() } else { "t".to_string() };
+    let suffix = if spec.time_scale.is_some() { String::new() } else { " s".to_string() };
+    let mut out = Vec::new();
+    for r in c.runs {
+        let snaps: Vec<_> = r.measured.snapshots.iter().filter(|s| s.plot == index).collect();
+        if snaps.is_empty() {
+            continue;
+        }
+        let colouring = if field == "phase" {
+            phase_colouring()
+        } else {
+            let vals = snaps.iter().flat_map(|s| s.points.iter().map(|q| q[2] as f64)).filter(|v| v.is_finite());
+            let (min, max) = vals.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+            Colouring::Ramp { label: super::snapshots::field_label(field).to_string(), min, max }
+        };
+        let panels = snaps
+            .iter()
+            .map(|s| Panel {
+                caption: format!("{symbol} = {}{suffix} (frame at t = {} s)", sig_trim(s.requested, 4), sig_trim(s.t, 4)),
+                points: s.points.clone(),
+            })
+            .collect();
+        let picture = Scatter {
+            title: format!("{}: particles coloured by {}, run {}", c.study.name(), super::snapshots::field_label(field), r.run),
+            x_label: "x [m]".into(),
+            y_label: "z [m]".into(),
+            colouring,
+            panels,
+        };
+        let file = format!("snapshots_{index}_{}.svg", r.run);
+        let svg = render_scatter(&picture).map_err(|e| SphError::io(c.dir.join(&file), std::io::Error::other(e)))?;
+        let caption = format!(
+            "Particles coloured by {} at {} = {}{suffix}, run {}",
+            super::snapshots::field_label(field),
+            symbol,
+            snaps.iter().map(|s| sig_trim(s.requested, 4)).collect::<Vec<_>>().join(", "),
+            r.run
+        );
+        out.push((caption, c.write(&file, &svg)?));
+    }
+    Ok(out)
+}
+
+fn one(c: &Ctx, index: usize, p: &PlotSpec) -> Result<Vec<(String, String)>> {
     let metric = p.metric.as_deref().unwrap_or_default();
     match p.kind {
         PlotKind::Profile => profiles(c),
         PlotKind::ProfileOverlay => profile_overlay(c),
-        PlotKind::MetricVsTime => vs_time(c, metric),
+        PlotKind::MetricVsTime => vs_time(c, p, metric),
+        PlotKind::Snapshots => snapshots(c, index, p),
         PlotKind::MetricVsAxis => vs_axis(c, metric, p.axis.as_deref().unwrap_or_default(), p.log),
     }
 }
@@ -200,8 +261,8 @@ fn one(c: &Ctx, p: &PlotSpec) -> Result<Vec<(String, String)>> {
 /// Every plot of the study: (caption, file relative to OUT).
 pub fn write_plots(c: &Ctx) -> Result<Vec<(String, String)>> {
     let mut out = Vec::new();
-    for p in &c.study.spec.plot {
-        out.extend(one(c, p)?);
+    for (k, p) in c.study.spec.plot.iter().enumerate() {
+        out.extend(one(c, k, p)?);
     }
     Ok(out)
 }

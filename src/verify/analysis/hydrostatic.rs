@@ -257,6 +257,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         scales,
         series,
         profile: Some(profile(&p, &col, summary.solver.dx)),
+        snapshots: Vec::new(),
     })
 }
 

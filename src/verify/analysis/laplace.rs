@@ -131,7 +131,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         points,
         ref_curve: vec![[0.0, exact], [r, exact], [r, 0.0], [far, 0.0]],
     };
-    Ok(Measured { metrics, scales, series, profile: Some(profile) })
+    Ok(Measured { metrics, scales, series, profile: Some(profile), snapshots: Vec::new() })
 }
 
 #[cfg(test)]

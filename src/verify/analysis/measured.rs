@@ -15,6 +15,9 @@ pub struct Measured {
     pub scales: BTreeMap<String, f64>,
     pub series: Series,
     pub profile: Option<ProfileData>,
+    /// Particle snapshots the study's `snapshots` plots asked for.
+    #[serde(default)]
+    pub snapshots: Vec<crate::verify::snapshots::Snapshot>,
 }
 
 /// One value per frame.
