@@ -106,6 +106,11 @@ pub struct SolverParams {
     pub background_pressure: f64,
     /// Monaghan artificial viscosity α [-]. Default 0 (off).
     pub alpha: f64,
+    /// δ-SPH density diffusion coefficient δ [-] (Molteni & Colagrossi 2009, with
+    /// the hydrostatic correction of Fourtakas et al. 2019; same phase only).
+    /// Default 0 (off, as in the paper); absent in a run.json written before it existed.
+    #[serde(default)]
+    pub delta: f64,
     /// XSPH coefficient ε [-]. Default 0 (off).
     pub xsph: f64,
     /// Continuity formulation. Default `Volume` (the printed `Mass` is an option).

@@ -1,6 +1,7 @@
 //! Rate evaluation: one gather pass per fluid particle that sums every pair term
 //! of Zamanipour et al. (2017) — continuity (5), momentum (6) with the pressure
-//! term, Cleary viscosity (7) and the interface term (8), the wall terms (the
+//! term, Cleary viscosity (7) and the interface term (8), the optional δ-SPH
+//! density diffusion (`physics::density_diffusion`), the wall terms (the
 //! repulsive force of FORMULATION §2, or the dummy particles of Adami et al. 2012,
 //! `physics::generalized_wall`) and gravity — and the CFL viscous-speed term of the
 //! time-step limit. Pair geometry (r_ij, |r_ij|, ∇_iW_ij) is computed once per pair and
@@ -12,6 +13,7 @@ use crate::neighbours::NeighbourList;
 use crate::params::{SolverParams, WallModel};
 use crate::particles::Particles;
 use crate::physics::continuity::continuity_term;
+use crate::physics::density_diffusion::{density_diffusion, DiffusionPair};
 use crate::physics::eos::{sound_speed, tait_pressure};
 use crate::physics::generalized_wall::{wall_terms, FluidParticle, GeneralizedWalls};
 use crate::physics::interface_pressure::interface_pressure;
@@ -83,6 +85,7 @@ pub fn evaluate_with(p: &Particles, nl: &NeighbourList, aux: &AuxFields, params:
     let r_max2 = 4.0 * h * h;
     let chi_coef = params.interface_coefficient();
     let pb = params.background_pressure;
+    let delta_h = params.delta * h;
     out.par_iter_mut().enumerate().for_each(|(i, rate)| {
         let (xi, zi, vxi, vzi) = (p.x[i], p.z[i], p.vx[i], p.vz[i]);
         let (rhoi, pi, phi) = (p.rho[i], p.p[i], p.phase[i]);
@@ -106,6 +109,10 @@ pub fn evaluate_with(p: &Particles, nl: &NeighbourList, aux: &AuxFields, params:
             let same = phj == phi;
             // continuity (5)
             drho += continuity_term(params.continuity, mj, rhoi, rhoj, vx * gx + vz * gz);
+            if delta_h != 0.0 && same {
+                let pair = DiffusionPair { rho_ji: rhoj - rhoi, z_ij: rz, f, r2, r2_eta: r2 + eta2, v_j: mj / rhoj };
+                drho += density_diffusion(delta_h * ki.c0, &pair, params.gravity, ki);
+            }
             // momentum (6): pressure + interface (8) + viscosity (7)
             let pt = pressure_term(pi + pb, p.p[j] + pb, rhoi, rhoj);
             let kj = &params.phases[phj.fluid_index()];

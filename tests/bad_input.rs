@@ -87,6 +87,12 @@ fn negative_dx() {
 }
 
 #[test]
+fn negative_options() {
+    assert_names(&err(BASE, &["numerics.delta=-0.1"]), "numerics.delta", &["[-]"]);
+    assert_names(&err(BASE, &["numerics.alpha=-1"]), "numerics.alpha", &["[-]"]);
+}
+
+#[test]
 fn non_positive_end_time() {
     assert_names(&err(BASE, &["time.end=0"]), "time.end", &["positive", "[s]"]);
     assert_names(&err(BASE, &["time.output_interval=-1"]), "time.output_interval", &["positive"]);

@@ -162,6 +162,10 @@ pub struct Numerics {
     /// Monaghan artificial viscosity α [-]. Default 0.
     #[serde(default)]
     pub alpha: f64,
+    /// δ-SPH density diffusion δ [-] within each phase (not in the paper; 0.1 is
+    /// the usual value). Default 0 (off).
+    #[serde(default)]
+    pub delta: f64,
     /// XSPH ε [-]. Default 0 (off).
     #[serde(default)]
     pub xsph: f64,

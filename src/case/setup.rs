@@ -164,6 +164,7 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
         gravity: g,
         viscosity: n.viscosity,
         alpha: n.alpha,
+        delta: n.delta,
         background_pressure: n.background_pressure,
         surface_tension: crate::physics::surface_tension::SurfaceTensionParams { sigma: n.sigma, curvature_correction: n.curvature_correction },
         xsph: n.xsph,

@@ -46,6 +46,7 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
     non_negative(n.chi, file, "numerics.chi", "-")?;
     non_negative(n.gravity, file, "numerics.gravity", "m/s^2")?;
     non_negative(n.alpha, file, "numerics.alpha", "-")?;
+    non_negative(n.delta, file, "numerics.delta", "-")?;
     non_negative(n.background_pressure, file, "numerics.background_pressure", "Pa")?;
     non_negative(n.sigma, file, "numerics.sigma", "N/m")?;
     check(n.xsph.is_finite() && (0.0..=1.0).contains(&n.xsph), file, "numerics.xsph", || format!("{} must be in [0, 1]", n.xsph))?;

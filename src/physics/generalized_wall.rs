@@ -299,6 +299,7 @@ mod tests {
             gravity: G,
             viscosity: ViscosityForm::Cleary,
             alpha: 0.0,
+            delta: 0.0,
             background_pressure: 0.0,
             surface_tension: crate::physics::surface_tension::SurfaceTensionParams { sigma: 0.0, curvature_correction: false },
             xsph: 0.0,

@@ -3,6 +3,7 @@
 //! small inline functions; `crate::rates` fuses them into one gather pass.
 
 pub mod continuity;
+pub mod density_diffusion;
 pub mod eos;
 pub mod generalized_wall;
 pub mod interface_pressure;

@@ -1,5 +1,6 @@
 //! Running a sweep: each run is independent. A run folder whose `run.json` was made
-//! from the identical case (status ok or a recorded failure, all frames present) is
+//! from the identical case (as today's schema reads it: an option added since, at
+//! its default, does not make a case different) (status ok or a recorded failure, all frames present) is
 //! not run again, so a sweep killed halfway resumes; a folder holding only a
 //! matching `result.json` (a merged report) is reused as it stands. Up to `jobs`
 //! runs go in parallel, each in its own rayon pool of `threads / jobs` threads (so
@@ -55,9 +56,19 @@ fn last_frame_exists(dir: &Path, s: &RunSummary) -> bool {
     s.frames > 0 && dir.join(format!("frames/frame_{:05}.csv", s.frames - 1)).is_file()
 }
 
+/// A recorded case as today's schema reads it: fields added since (with their
+/// defaults) filled in, so a run made before an option existed is recognised as
+/// the same case; a case today's schema refuses is left as it is (and differs).
+fn normalised(params: &serde_json::Value) -> serde_json::Value {
+    serde_json::from_value::<crate::case::Case>(params.clone())
+        .ok()
+        .and_then(|c| serde_json::to_value(c).ok())
+        .unwrap_or_else(|| params.clone())
+}
+
 /// The finished run in `dir`, if it was made from `case_json`.
 fn finished_run(dir: &Path, case_json: &serde_json::Value) -> Option<RunSummary> {
-    RunSummary::read(dir).ok().filter(|s| s.params == *case_json && last_frame_exists(dir, s))
+    RunSummary::read(dir).ok().filter(|s| normalised(&s.params) == *case_json && last_frame_exists(dir, s))
 }
 
 fn remove_stale(dir: &Path) -> Result<()> {
@@ -116,7 +127,7 @@ fn measure(plan: &RunPlan, study: &Study, profile: Profile, rerun: bool) -> Resu
             return make(s, Fate::Reused);
         }
         if let Ok(r) = RunResult::read(&plan.dir) {
-            if r.summary.params == case_json && r.sets == plan.sets && r.coords == plan.coords && r.profile == profile {
+            if normalised(&r.summary.params) == case_json && r.sets == plan.sets && r.coords == plan.coords && r.profile == profile {
                 return Ok((r, Fate::ResultReused));
             }
         }

@@ -47,6 +47,7 @@ pub fn param_pairs(s: &RunSummary) -> Vec<(String, String)> {
         ("continuity".into(), enum_name(&p.continuity)),
         ("viscosity".into(), enum_name(&p.viscosity)),
         ("alpha [-]".into(), format!("{}", p.alpha)),
+        ("delta [-]".into(), format!("{}", p.delta)),
         ("xsph [-]".into(), format!("{}", p.xsph)),
         ("shepard_period [steps]".into(), format!("{}", p.shepard_period)),
         ("cfl [-]".into(), format!("{}", p.cfl)),

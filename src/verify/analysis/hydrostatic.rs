@@ -46,6 +46,11 @@ pub const METRICS: &[MetricInfo] = &[
         about: "water particles in the mean error (26); none is excluded",
     },
     MetricInfo {
+        name: "air_pressure_mean_end",
+        unit: "Pa",
+        about: "mean pressure of the air particles at the last frame (hydrostatic: ρ_air g × half the air's height, a few Pa)",
+    },
+    MetricInfo {
         name: "max_speed_end",
         unit: "m/s",
         about: "largest fluid speed at the last frame",
@@ -98,6 +103,11 @@ pub const SERIES: &[MetricInfo] = &[
         name: "relative_error",
         unit: "%",
         about: "Table 2's relative error per frame",
+    },
+    MetricInfo {
+        name: "air_pressure_mean",
+        unit: "Pa",
+        about: "mean pressure of the air particles per frame (hydrostatic: a few Pa; a rise offsets the whole water column)",
     },
 ];
 
@@ -209,11 +219,21 @@ fn profile(p: &Particles, col: &HydrostaticColumn, dx: f64) -> ProfileData {
     }
 }
 
+/// Mean pressure [Pa] of the particles of one phase (NaN when there are none).
+pub fn mean_pressure_of(p: &Particles, ph: Phase) -> f64 {
+    let (sum, n) = (0..p.n_fluid).filter(|&i| p.phase[i] == ph).fold((0.0, 0usize), |(s, n), i| (s + p.p[i], n + 1));
+    if n == 0 {
+        f64::NAN
+    } else {
+        sum / n as f64
+    }
+}
+
 /// Measure one still-water run.
 pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured> {
     let col = column_of(case, &dir.join("run.json").display().to_string())?;
     let mut t = Vec::with_capacity(summary.frames);
-    let (mut mean, mut rel) = (Vec::new(), Vec::new());
+    let (mut mean, mut rel, mut p_air) = (Vec::new(), Vec::new(), Vec::new());
     let mut last = None;
     for frame in super::frames(dir, case, summary) {
         let (tk, p) = frame?;
@@ -221,6 +241,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         t.push(tk);
         mean.push(e.mean_error_percent);
         rel.push(e.relative_error_percent);
+        p_air.push(mean_pressure_of(&p, Phase::Air));
         last = Some((p, e));
     }
     let (p, e) = last.ok_or_else(|| SphError::input(dir.display().to_string(), "frames", "the run wrote no frame"))?;
@@ -233,6 +254,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         ("relative_error", e.relative_error_percent),
         ("relative_error_excluded", e.excluded_above_level as f64),
         ("n_water", e.n_water as f64),
+        ("air_pressure_mean_end", mean_pressure_of(&p, Phase::Air)),
         ("max_speed_end", p.max_fluid_speed()),
         ("max_speed_water_end", max_speed_of(&p, Phase::Water)),
         ("max_speed_air_end", max_speed_of(&p, Phase::Air)),
@@ -252,6 +274,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let mut series = super::Series { t, columns: BTreeMap::new() };
     series.columns.insert("mean_error_26".into(), mean);
     series.columns.insert("relative_error".into(), rel);
+    series.columns.insert("air_pressure_mean".into(), p_air);
     Ok(Measured {
         metrics,
         scales,

@@ -1,0 +1,74 @@
+//! δ-SPH density diffusion, an option beyond Zamanipour et al. (2017), who have
+//! none: Molteni & Colagrossi (2009), with the hydrostatic correction of Fourtakas,
+//! Dominguez, Vacondio & Rogers (2019, Comput. Fluids 190) so that a fluid at rest
+//! under gravity is not diffused away from its hydrostatic density; applied only
+//! between particles of the same phase (the multiphase use of Hammani et al. 2020,
+//! Ocean Eng. 201): the density jump at the interface is physical.
+//!
+//! `D_i = δ h c_0 Σ_j ψ_ji·∇_iW_ij V_j`, `ψ_ji = 2(ρ_j − ρ_i − ρ^H_ji) r_ji/(|r_ij|² + η²)`,
+//! `ρ^H_ji = ρ_0[(1 + ρ_0 g (z_i − z_j)/β)^{1/γ} − 1]` (the hydrostatic density of j
+//! relative to i under the Tait EOS (24)), `V_j = m_j/ρ_j`, c_0 and ρ_0, β, γ of the
+//! pair's phase. With ∇_iW_ij = F r_ij this is
+//! `−2 δ h c_0 (ρ_j − ρ_i − ρ^H_ji) F |r|²/(|r|² + η²) V_j` per pair.
+//! `numerics.delta` = δ, 0 by default (off, as in the paper); 0.1 is the usual value.
+
+use crate::params::PhaseConstants;
+
+/// One same-phase pair for the diffusion term.
+#[derive(Debug, Clone, Copy)]
+pub struct DiffusionPair {
+    /// ρ_j − ρ_i [kg/m³].
+    pub rho_ji: f64,
+    /// z_i − z_j [m].
+    pub z_ij: f64,
+    /// Kernel gradient factor F = (dW/dr)/r [1/m⁴] (∇_iW_ij = F r_ij).
+    pub f: f64,
+    /// |r_ij|² and |r_ij|² + η² [m²].
+    pub r2: f64,
+    pub r2_eta: f64,
+    /// V_j = m_j/ρ_j [m²].
+    pub v_j: f64,
+}
+
+/// Hydrostatic density of j relative to i [kg/m³], gravity g [m/s²] along −z.
+#[inline(always)]
+pub fn hydrostatic_density_difference(z_ij: f64, g: f64, k: &PhaseConstants) -> f64 {
+    k.rho0 * ((1.0 + k.rho0 * g * z_ij / k.beta).powf(1.0 / k.gamma) - 1.0)
+}
+
+/// dρ_i/dt contribution of one same-phase pair [kg/(m³ s)]; `delta_h_c0` = δ h c_0 [m²/s].
+#[inline(always)]
+pub fn density_diffusion(delta_h_c0: f64, pair: &DiffusionPair, g: f64, k: &PhaseConstants) -> f64 {
+    let psi = pair.rho_ji - hydrostatic_density_difference(pair.z_ij, g, k);
+    -2.0 * delta_h_c0 * psi * pair.f * pair.r2 / pair.r2_eta * pair.v_j
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::eos::{tait_beta, tait_density};
+    fn water() -> PhaseConstants {
+        PhaseConstants { rho0: 1000.0, gamma: 7.0, beta: tait_beta(1000.0, 20.0, 7.0), c0: 20.0, nu: 1e-6 }
+    }
+    #[test]
+    fn hydrostatic_pair_gives_no_flux_and_a_denser_neighbour_raises_the_density() {
+        let k = water();
+        let g = 9.81;
+        // j is 0.01 m below i: its hydrostatic pressure is ρ_0 g 0.01 higher.
+        let (zi, zj) = (0.5, 0.49);
+        let pi = 1000.0;
+        let rho_i = tait_density(pi, &k);
+        let rho_j = tait_density(pi + k.rho0 * g * (zi - zj), &k);
+        let base = DiffusionPair { rho_ji: rho_j - rho_i, z_ij: zi - zj, f: -5.0e4, r2: 1e-4, r2_eta: 1.01e-4, v_j: 1e-4 };
+        let dhc = 0.1 * 0.013 * 20.0;
+        let denser = DiffusionPair { rho_ji: base.rho_ji + 1.0, ..base };
+        let unit = density_diffusion(dhc, &denser, g, &k);
+        assert!(unit > 0.0);
+        // ρ^H is taken about ρ_0 rather than ρ_i: the hydrostatic pair's residual is
+        // second order (p_i Δp/β²), here below 1 % of a 1 kg/m³ excess.
+        assert!(density_diffusion(dhc, &base, g, &k).abs() < 1e-2 * unit);
+        // without the correction the same pair would diffuse its ρ_0 g Δz/c_0² = 0.245 kg/m³ hydrostatic jump
+        assert!((base.rho_ji - 0.245).abs() < 0.01);
+        assert!(density_diffusion(0.0, &denser, g, &k) == 0.0);
+    }
+}
