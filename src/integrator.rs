@@ -1,7 +1,9 @@
 //! SPHysics-style predictor–corrector (Monaghan 1989; FORMULATION §1), kept
 //! separate from the forces (PySPH style). With rates evaluated at φ^n:
 //! predictor φ^{n+½} = φ^n + ½Δt·rate(φ^n); corrector φ^{n+½} = φ^n + ½Δt·rate(φ^{n+½});
-//! final φ^{n+1} = 2φ^{n+½} − φ^n = φ^n + Δt·rate(φ^{n+½}), for φ ∈ {v, ρ, r}.
+//! final φ^{n+1} = 2φ^{n+½} − φ^n = φ^n + Δt·rate(φ^{n+½}), for φ ∈ {v, ρ, r, C}.
+//! With `concentration.fixed_particles` only C is advanced (no Shepard filter,
+//! positions, velocities and densities untouched).
 //! Two rate evaluations per step. Δt comes from the rates at φ^n
 //! ([`crate::timestep`]). The per-phase Shepard filter runs at the start of every
 //! N-th step. All buffers are sized once; a step does not allocate.
@@ -12,7 +14,7 @@ use crate::particles::Particles;
 use crate::physics::generalized_wall::GeneralizedWalls;
 use crate::physics::shepard::shepard_filter;
 use crate::physics::surface_tension::InterfaceFields;
-use crate::rates::{evaluate_with, update_pressure, AuxFields, Rate};
+use crate::rates::{concentration_norms, evaluate_with, update_pressure, AuxFields, Rate};
 use crate::timestep::{time_step, TimeStep};
 
 /// Skin of the neighbour list as a fraction of h.
@@ -33,11 +35,14 @@ pub struct Integrator {
     pub walls: GeneralizedWalls,
     /// Colour, normal and curvature fields (surface tension; empty when σ = 0).
     pub interface: InterfaceFields,
+    /// Concentration normalisation N_i (empty unless the consistent form normalises).
+    pub conc_norm: Vec<f64>,
     x0: Vec<f64>,
     z0: Vec<f64>,
     vx0: Vec<f64>,
     vz0: Vec<f64>,
     rho0: Vec<f64>,
+    conc0: Vec<f64>,
     scratch: Vec<f64>,
 }
 
@@ -58,11 +63,13 @@ impl Integrator {
             rates: vec![Rate::default(); n],
             walls,
             interface: InterfaceFields::default(),
+            conc_norm: Vec::new(),
             x0: vec![0.0; n],
             z0: vec![0.0; n],
             vx0: vec![0.0; n],
             vz0: vec![0.0; n],
             rho0: vec![0.0; n],
+            conc0: vec![0.0; n],
             scratch: vec![0.0; n],
         }
     }
@@ -79,7 +86,8 @@ impl Integrator {
         if st.sigma > 0.0 {
             self.interface.compute(p, &self.nl, params.h, st.curvature_correction);
         }
-        let aux = AuxFields { walls: &self.walls, interface: Some(&self.interface) };
+        concentration_norms(p, &self.nl, params, &mut self.conc_norm);
+        let aux = AuxFields { walls: &self.walls, interface: Some(&self.interface), conc_norm: &self.conc_norm };
         evaluate_with(p, &self.nl, &aux, params, &mut self.rates);
     }
 
@@ -87,6 +95,9 @@ impl Integrator {
     /// Returns the time-step limits computed at φ^n (before the cap).
     pub fn advance(&mut self, p: &mut Particles, params: &SolverParams, dt_cap: f64) -> TimeStep {
         let n = p.n_fluid;
+        if params.concentration.fixed_particles {
+            return self.advance_concentration_only(p, params, dt_cap);
+        }
         if params.shepard_period > 0 && self.step > 0 && self.step % params.shepard_period as u64 == 0 {
             self.nl.update(p);
             shepard_filter(p, &self.nl, params.h, &mut self.scratch);
@@ -100,6 +111,10 @@ impl Integrator {
         self.vx0.copy_from_slice(&p.vx[..n]);
         self.vz0.copy_from_slice(&p.vz[..n]);
         self.rho0.copy_from_slice(&p.rho[..n]);
+        let conc = params.concentration.active;
+        if conc {
+            self.conc0.copy_from_slice(&p.conc[..n]);
+        }
         // predictor
         for i in 0..n {
             let r = &self.rates[i];
@@ -108,6 +123,9 @@ impl Integrator {
             p.vx[i] = self.vx0[i] + half * r.ax;
             p.vz[i] = self.vz0[i] + half * r.az;
             p.rho[i] = self.rho0[i] + half * r.drho;
+        }
+        if conc {
+            self.step_concentration(p, half);
         }
         self.eval(p, params);
         // corrector and final: φ^{n+1} = φ^n + Δt·rate(φ^{n+½})
@@ -119,7 +137,37 @@ impl Integrator {
             p.vz[i] = self.vz0[i] + dt * r.az;
             p.rho[i] = self.rho0[i] + dt * r.drho;
         }
+        if conc {
+            self.step_concentration(p, dt);
+        }
         update_pressure(p, params);
+        self.t += dt;
+        self.step += 1;
+        ts
+    }
+
+    /// C ← C^n + dt·dC/dt (the last evaluation's rates).
+    fn step_concentration(&self, p: &mut Particles, dt: f64) {
+        for (i, r) in self.rates.iter().enumerate() {
+            p.conc[i] = self.conc0[i] + dt * r.dconc;
+        }
+    }
+
+    /// The fixed-particle step: the same predictor–corrector for C alone.
+    fn advance_concentration_only(&mut self, p: &mut Particles, params: &SolverParams, dt_cap: f64) -> TimeStep {
+        let n = p.n_fluid;
+        self.eval(p, params);
+        let ts = time_step(p, &self.rates, params);
+        let dt = ts.dt.min(dt_cap);
+        self.x0.copy_from_slice(&p.x[..n]);
+        self.z0.copy_from_slice(&p.z[..n]);
+        self.vx0.copy_from_slice(&p.vx[..n]);
+        self.vz0.copy_from_slice(&p.vz[..n]);
+        self.rho0.copy_from_slice(&p.rho[..n]);
+        self.conc0.copy_from_slice(&p.conc[..n]);
+        self.step_concentration(p, 0.5 * dt);
+        self.eval(p, params);
+        self.step_concentration(p, dt);
         self.t += dt;
         self.step += 1;
         ts
@@ -133,6 +181,7 @@ impl Integrator {
         p.vx[..n].copy_from_slice(&self.vx0);
         p.vz[..n].copy_from_slice(&self.vz0);
         p.rho[..n].copy_from_slice(&self.rho0);
+        p.conc[..n].copy_from_slice(&self.conc0);
     }
 
     /// The fluid particle whose CFL or force limit is the smallest at the last evaluation.

@@ -17,6 +17,9 @@ pub struct PhaseConstants {
     pub c0: f64,
     /// Kinematic viscosity ν [m²/s]. Default water 1e-6, air 1.5e-5.
     pub nu: f64,
+    /// Solute diffusivity D [m²/s] (eq. 21). Default 0 (no diffusion).
+    #[serde(default)]
+    pub diffusivity: f64,
 }
 
 /// Viscosity formulation (FORMULATION §1, eq. 7).
@@ -116,6 +119,9 @@ pub struct SolverParams {
     pub wall: WallParams,
     /// Surface tension (CSF, Morris 2000; eqs. 9–20). σ = 0 (default) turns it off.
     pub surface_tension: crate::physics::surface_tension::SurfaceTensionParams,
+    /// Concentration equation (eqs. 21–23; `physics::concentration`). Default off.
+    #[serde(default)]
+    pub concentration: crate::physics::concentration::ConcentrationParams,
     /// Fluid phase constants, index 0 water, 1 air.
     pub phases: [PhaseConstants; 2],
 }
@@ -125,6 +131,10 @@ impl SolverParams {
     #[inline(always)]
     pub fn eta2(&self) -> f64 {
         0.01 * self.h * self.h
+    }
+    /// Largest per-phase diffusivity D_max [m²/s].
+    pub fn max_diffusivity(&self) -> f64 {
+        self.phases.iter().map(|k| k.diffusivity).fold(0.0, f64::max)
     }
     /// Interface-term prefactor χ (ρ_0,l − ρ_0,g)/(ρ_0,l + ρ_0,g) (eq. 8).
     pub fn interface_coefficient(&self) -> f64 {

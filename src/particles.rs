@@ -50,6 +50,8 @@ pub struct Particles {
     pub p: Vec<f64>,
     /// Mass [kg/m] (per unit depth in 2D).
     pub mass: Vec<f64>,
+    /// Concentration C [kg/m³] (eqs. 21–23); 0 unless the case sets a field.
+    pub conc: Vec<f64>,
     /// Phase tag.
     pub phase: Vec<Phase>,
     /// Wall normal x (into the fluid); zero for fluid particles.
@@ -87,6 +89,7 @@ impl Particles {
         self.rho.push(rho);
         self.p.push(0.0);
         self.mass.push(mass);
+        self.conc.push(0.0);
         self.phase.push(phase);
         self.nx.push(nx);
         self.nz.push(nz);
@@ -103,6 +106,11 @@ impl Particles {
             .filter(|(p, _)| **p == phase)
             .map(|(_, m)| *m)
             .sum()
+    }
+    /// Total solute Σ_i C_i V_i, V_i = m_i/ρ_i [kg/m per unit depth], over the
+    /// fluid particles in index order (deterministic).
+    pub fn total_solute(&self) -> f64 {
+        (0..self.n_fluid).map(|i| self.conc[i] * self.mass[i] / self.rho[i]).sum()
     }
     /// Largest fluid speed [m/s].
     pub fn max_fluid_speed(&self) -> f64 {

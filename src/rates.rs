@@ -2,7 +2,8 @@
 //! of Zamanipour et al. (2017) — continuity (5), momentum (6) with the pressure
 //! term, Cleary viscosity (7) and the interface term (8), the wall terms (the
 //! repulsive force of FORMULATION §2, or the dummy particles of Adami et al. 2012,
-//! `physics::generalized_wall`) and gravity — and the CFL viscous-speed term of the
+//! `physics::generalized_wall`), gravity, the concentration rate (21)–(23) when
+//! it is on (`physics::concentration`; walls carry no solute flux) — and the CFL viscous-speed term of the
 //! time-step limit. Pair geometry (r_ij, |r_ij|, ∇_iW_ij) is computed once per pair and
 //! shared by every term. Each particle writes only its own rates, in neighbour
 //! order, so results are bit-identical on any thread count.
@@ -11,6 +12,7 @@ use crate::kernel::Wendland;
 use crate::neighbours::NeighbourList;
 use crate::params::{SolverParams, WallModel};
 use crate::particles::Particles;
+use crate::physics::concentration::{self, ConcentrationForm, ConcentrationPair};
 use crate::physics::continuity::continuity_term;
 use crate::physics::eos::{sound_speed, tait_pressure};
 use crate::physics::generalized_wall::{wall_terms, FluidParticle, GeneralizedWalls};
@@ -30,6 +32,8 @@ pub struct Rate {
     pub az: f64,
     /// dρ/dt [kg/(m³ s)].
     pub drho: f64,
+    /// dC/dt [kg/(m³ s)] (zero when the concentration is off).
+    pub dconc: f64,
     /// max_j h|v_ij·r_ij|/(r²+η²) [m/s], for the CFL limit.
     pub visc_speed: f64,
     /// XSPH velocity correction ε Σ_j (m_j/ρ̄_ij)(v_j − v_i)W_ij [m/s] (zero when off).
@@ -60,7 +64,32 @@ pub fn evaluate(p: &Particles, nl: &NeighbourList, params: &SolverParams, out: &
     if st.sigma > 0.0 {
         interface.compute(p, nl, params.h, st.curvature_correction);
     }
-    evaluate_with(p, nl, &AuxFields { walls: &walls, interface: Some(&interface) }, params, out);
+    let mut norms = Vec::new();
+    concentration_norms(p, nl, params, &mut norms);
+    evaluate_with(p, nl, &AuxFields { walls: &walls, interface: Some(&interface), conc_norm: &norms }, params, out);
+}
+
+/// The concentration's lattice normalisation N_i per fluid particle
+/// (`physics::concentration::normalisation`) when the consistent form with
+/// normalisation is on; otherwise `out` is left empty (N̄_ij = 1).
+pub fn concentration_norms(p: &Particles, nl: &NeighbourList, params: &SolverParams, out: &mut Vec<f64>) {
+    let c = &params.concentration;
+    out.clear();
+    if !(c.active && c.normalise && c.form == ConcentrationForm::Consistent) {
+        return;
+    }
+    out.resize(p.n_fluid, 1.0);
+    let (h, eta2) = (params.h, params.eta2());
+    let r_max2 = 4.0 * h * h;
+    out.par_iter_mut().enumerate().for_each(|(i, n)| {
+        let pairs = nl.fluid(i).iter().filter_map(|&j| {
+            let j = j as usize;
+            let (rx, rz) = (p.x[i] - p.x[j], p.z[i] - p.z[j]);
+            let r2 = rx * rx + rz * rz;
+            (r2 < r_max2).then(|| (p.mass[j] / p.rho[j], r2, Wendland::grad_factor(r2.sqrt(), h) * r2 / (r2 + eta2)))
+        });
+        *n = concentration::normalisation(pairs);
+    });
 }
 
 /// Per-particle fields computed in passes before the force pass: the Adami
@@ -70,6 +99,8 @@ pub struct AuxFields<'a> {
     pub walls: &'a GeneralizedWalls,
     /// Required when σ > 0.
     pub interface: Option<&'a InterfaceFields>,
+    /// Concentration normalisation N_i ([`concentration_norms`]); empty: N̄_ij = 1.
+    pub conc_norm: &'a [f64],
 }
 
 /// Evaluate all rates given the auxiliary fields of this state.
@@ -83,6 +114,7 @@ pub fn evaluate_with(p: &Particles, nl: &NeighbourList, aux: &AuxFields, params:
     let r_max2 = 4.0 * h * h;
     let chi_coef = params.interface_coefficient();
     let pb = params.background_pressure;
+    let conc = params.concentration;
     out.par_iter_mut().enumerate().for_each(|(i, rate)| {
         let (xi, zi, vxi, vzi) = (p.x[i], p.z[i], p.vx[i], p.vz[i]);
         let (rhoi, pi, phi) = (p.rho[i], p.p[i], p.phase[i]);
@@ -90,6 +122,7 @@ pub fn evaluate_with(p: &Particles, nl: &NeighbourList, aux: &AuxFields, params:
         let ci = sound_speed(rhoi, ki);
         let (mut ax, mut az, mut drho, mut vs) = (0.0, 0.0, 0.0, 0.0f64);
         let (mut xvx, mut xvz) = (0.0, 0.0);
+        let mut dconc = 0.0;
         for &j in nl.fluid(i) {
             let j = j as usize;
             let rx = xi - p.x[j];
@@ -105,7 +138,8 @@ pub fn evaluate_with(p: &Particles, nl: &NeighbourList, aux: &AuxFields, params:
             let (rhoj, mj, phj) = (p.rho[j], p.mass[j], p.phase[j]);
             let same = phj == phi;
             // continuity (5)
-            drho += continuity_term(params.continuity, mj, rhoi, rhoj, vx * gx + vz * gz);
+            let v_dot_grad = vx * gx + vz * gz;
+            drho += continuity_term(params.continuity, mj, rhoi, rhoj, v_dot_grad);
             // momentum (6): pressure + interface (8) + viscosity (7)
             let pt = pressure_term(pi + pb, p.p[j] + pb, rhoi, rhoj);
             let kj = &params.phases[phj.fluid_index()];
@@ -115,6 +149,22 @@ pub fn evaluate_with(p: &Particles, nl: &NeighbourList, aux: &AuxFields, params:
             if params.alpha != 0.0 {
                 let cj = sound_speed(rhoj, kj);
                 bracket += artificial_viscosity(params.alpha, 0.5 * (ci + cj), 0.5 * (rhoi + rhoj), &pair, h, eta2);
+            }
+            if conc.active {
+                // concentration (23): diffusion (and the printed advective term)
+                let q = ConcentrationPair {
+                    c_i: p.conc[i],
+                    c_j: p.conc[j],
+                    d_i: ki.diffusivity,
+                    d_j: kj.diffusivity,
+                    rho_i: rhoi,
+                    rho_j: rhoj,
+                    m_j: mj,
+                    f_ij: (rx * gx + rz * gz) / (r2 + eta2),
+                    v_dot_grad,
+                    norm_ij: if aux.conc_norm.is_empty() { 1.0 } else { 0.5 * (aux.conc_norm[i] + aux.conc_norm[j]) },
+                };
+                dconc += concentration::pair_rate(conc.form, &q);
             }
             ax -= mj * bracket * gx;
             az -= mj * bracket * gz;
@@ -160,10 +210,14 @@ pub fn evaluate_with(p: &Particles, nl: &NeighbourList, aux: &AuxFields, params:
             ax += sx;
             az += sz;
         }
+        if conc.active {
+            dconc += concentration::compression(conc.form, p.conc[i], rhoi, drho);
+        }
         *rate = Rate {
             ax,
             az: az - params.gravity,
             drho,
+            dconc,
             visc_speed: vs,
             xsph_vx: params.xsph * xvx,
             xsph_vz: params.xsph * xvz,

@@ -60,9 +60,9 @@ pub struct RunOutcome {
 /// The first fluid particle whose state is not finite or lies outside the domain.
 pub fn check_state(p: &Particles, d: &crate::case::schema::Domain) -> Option<(usize, String)> {
     (0..p.n_fluid).find_map(|i| {
-        let vals = [p.x[i], p.z[i], p.vx[i], p.vz[i], p.rho[i], p.p[i]];
+        let vals = [p.x[i], p.z[i], p.vx[i], p.vz[i], p.rho[i], p.p[i], p.conc[i]];
         if vals.iter().any(|v| !v.is_finite()) {
-            return Some((i, format!("non-finite state (x, z, vx, vz, rho, p) = {vals:?}")));
+            return Some((i, format!("non-finite state (x, z, vx, vz, rho, p, C) = {vals:?}")));
         }
         if p.rho[i] <= 0.0 {
             return Some((i, format!("non-positive density {}", p.rho[i])));

@@ -1,11 +1,13 @@
 //! Variable time step (FORMULATION §1, after SPHysics / Monaghan 1989):
 //! `Δt = min( C_cfl · min_i( h/(c_i + max_j h|v_ij·r_ij|/(r²+η²)), √(h/|a_i|) ),
 //!            0.125 h²/ν_max )`.
-//! plus the capillary limit 0.25√(ρ_g h³/(2πσ)) with surface tension on; the
-//! diffusion limit joins with the concentration model.
+//! plus the capillary limit 0.25√(ρ_g h³/(2πσ)) with surface tension on and the
+//! diffusive limit 0.125 h²/D_max with a diffusing solute. With fixed particles
+//! (`concentration.fixed_particles`) only the diffusive limit applies.
 
 use crate::params::SolverParams;
 use crate::particles::Particles;
+use crate::physics::concentration::diffusion_time_step;
 use crate::physics::eos::sound_speed;
 use crate::physics::surface_tension::capillary_time_step;
 use crate::rates::Rate;
@@ -27,12 +29,19 @@ pub struct TimeStep {
     pub dt_visc: f64,
     /// Capillary limit 0.25√(ρ_g h³/(2πσ)) [s] (∞ without surface tension).
     pub dt_capillary: f64,
+    /// Diffusive limit 0.125 h²/D_max [s] (∞ without diffusion).
+    pub dt_diffusion: f64,
 }
 
 /// Compute Δt from the state and its rates. The minimum is exact (no rounding),
 /// so the parallel reduction is deterministic.
 pub fn time_step(p: &Particles, rates: &[Rate], params: &SolverParams) -> TimeStep {
     let h = params.h;
+    let dt_diffusion = diffusion_time_step(h, params.max_diffusivity());
+    if params.concentration.fixed_particles {
+        let inf = f64::INFINITY;
+        return TimeStep { dt: dt_diffusion, dt_cfl: inf, dt_force: inf, dt_visc: inf, dt_capillary: inf, dt_diffusion };
+    }
     let (cfl, force) = (0..p.n_fluid)
         .into_par_iter()
         .map(|i| {
@@ -50,5 +59,6 @@ pub fn time_step(p: &Particles, rates: &[Rate], params: &SolverParams) -> TimeSt
     let dt_cap = capillary_time_step(params.phases[1].rho0, h, params.surface_tension.sigma);
     let dt_cfl = params.cfl * cfl;
     let dt_force = params.cfl * force;
-    TimeStep { dt: dt_cfl.min(dt_force).min(dt_visc).min(dt_cap), dt_cfl, dt_force, dt_visc, dt_capillary: dt_cap }
+    let dt = dt_cfl.min(dt_force).min(dt_visc).min(dt_cap).min(dt_diffusion);
+    TimeStep { dt, dt_cfl, dt_force, dt_visc, dt_capillary: dt_cap, dt_diffusion }
 }

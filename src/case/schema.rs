@@ -18,6 +18,70 @@ pub struct Case {
     pub wall: Vec<WallLine>,
     pub numerics: Numerics,
     pub time: TimeSpec,
+    /// The concentration equation (eqs. 21–23). Absent: C = 0 everywhere, not evolved.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub concentration: Option<ConcentrationSpec>,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+fn is_false(v: &bool) -> bool {
+    !*v
+}
+
+/// `[concentration]`: the discrete form, fixed particles, the initial field.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConcentrationSpec {
+    /// "consistent" (default: symmetric pairwise flux with the harmonic-mean D,
+    /// conserves Σ C_i V_i) or "printed" (eq. 23 with m_j/ρ_i in its advective term).
+    #[serde(default)]
+    pub form: crate::physics::concentration::ConcentrationForm,
+    /// Keep every particle where it starts and advance only C (pure diffusion on a
+    /// fixed lattice: no flow update, no Shepard filter; Δt is the diffusive
+    /// limit 0.125 h²/D_max alone). Default false.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub fixed_particles: bool,
+    /// Divide the consistent form's pair flux by the lattice normalisation
+    /// N̄_ij = ½(N_i + N_j), N_i = −½ Σ_j V_j r_ij² F_ij (`physics::concentration`):
+    /// without it the measured D is 0.963 D at h = 1.3Δx. Default true.
+    #[serde(default = "d_true")]
+    pub normalise: bool,
+    /// Initial field; absent: C = 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial: Option<InitialGaussian>,
+}
+
+/// A Gaussian initial field C = amplitude·exp(−((x−cx)² + (z−cz)²)/w²), with either
+/// w² = 4·D·t0 (eq. 30 is t0 = 1 s) or an explicit `width` w [m].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialGaussian {
+    /// Centre [m].
+    pub cx: f64,
+    pub cz: f64,
+    /// Peak value [kg/m³]. Default 1 (eq. 30).
+    #[serde(default = "d_amplitude")]
+    pub amplitude: f64,
+    /// Age t_0 [s] of the Gaussian: w² = 4 D t_0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t0: Option<f64>,
+    /// D [m²/s] in w² = 4 D t_0. Default: phases.water.diffusivity.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diffusivity: Option<f64>,
+    /// Explicit width w [m] (instead of t0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width: Option<f64>,
+}
+
+fn d_true() -> bool {
+    true
+}
+
+fn d_amplitude() -> f64 {
+    1.0
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -61,6 +125,9 @@ pub struct PhaseSpec {
     /// β_air = β_water (Colagrossi & Landrini 2003).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub c0: Option<f64>,
+    /// Solute diffusivity D [m²/s] (eq. 21). Default 0: no diffusion.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub diffusivity: f64,
 }
 
 /// Which fluid a block holds.
@@ -186,6 +253,21 @@ pub struct Numerics {
     /// Still-water depth h_0 [m] for ε(z). Default: height of the water blocks.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub still_water_depth: Option<f64>,
+    /// Random displacement of every fluid particle from its lattice site, as a
+    /// fraction of Δx in each direction (uniform in ±jitter·Δx), in [0, 0.5).
+    /// Default 0 (the lattice). Deterministic for a given `jitter_seed`.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub lattice_jitter: f64,
+    /// Seed of the lattice jitter. Default 1.
+    #[serde(default = "d_seed", skip_serializing_if = "is_default_seed")]
+    pub jitter_seed: u64,
+}
+
+fn d_seed() -> u64 {
+    1
+}
+fn is_default_seed(v: &u64) -> bool {
+    *v == 1
 }
 
 fn d_h_factor() -> f64 {

@@ -12,6 +12,7 @@ use super::validate::block_bbox;
 use crate::error::{Result, SphError};
 use crate::params::{PhaseConstants, SolverParams, WallModel, WallParams};
 use crate::particles::{Particles, Phase};
+use crate::physics::concentration::{ConcentrationParams, Gaussian};
 use crate::physics::eos::{tait_beta, tait_c0, tait_density};
 use crate::physics::generalized_wall::dummy_layers;
 use std::collections::{BTreeMap, HashMap};
@@ -152,8 +153,8 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
         None => (tait_c0(a.rho0, beta_w, a.gamma), beta_w),
     };
     let phases = [
-        PhaseConstants { rho0: w.rho0, gamma: w.gamma, beta: beta_w, c0: c0_w, nu: w.nu },
-        PhaseConstants { rho0: a.rho0, gamma: a.gamma, beta: beta_a, c0: c0_a, nu: a.nu },
+        PhaseConstants { rho0: w.rho0, gamma: w.gamma, beta: beta_w, c0: c0_w, nu: w.nu, diffusivity: w.diffusivity },
+        PhaseConstants { rho0: a.rho0, gamma: a.gamma, beta: beta_a, c0: c0_a, nu: a.nu, diffusivity: a.diffusivity },
     ];
     let params = SolverParams {
         dx,
@@ -175,6 +176,7 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
             still_water_depth: n.still_water_depth.unwrap_or(if depth > 0.0 { depth } else { 1.0 }),
             tangential: n.wall_tangential,
         },
+        concentration: concentration_params(case),
         phases,
     };
     // hydrostatic pressure: weight of the column above each particle
@@ -196,7 +198,14 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
     for (i, &(x, z, ph, _)) in pts.iter().enumerate() {
         let phase = phase_of(ph);
         let k = &phases[phase.fluid_index()];
+        let (jx, jz) = jitter(n.jitter_seed, i as u64);
+        let (x, z) = (x + n.lattice_jitter * dx * jx, z + n.lattice_jitter * dx * jz);
         particles.push_fluid(x, z, tait_density(pressure[i], k), k.rho0 * dx * dx, phase);
+    }
+    if let Some(g) = initial_field(case) {
+        for i in 0..particles.n_fluid {
+            particles.conc[i] = g.at(particles.x[i], particles.z[i]);
+        }
     }
     match params.wall_model {
         WallModel::Repulsive => {
@@ -228,6 +237,48 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
         }
     }
     Ok(Setup { particles, params, water_top, water_bottom, fluid_top })
+}
+
+/// The resolved concentration options: active when some phase diffuses or an
+/// initial field is given.
+fn concentration_params(case: &Case) -> ConcentrationParams {
+    let d_max = case.phases.water.diffusivity.max(case.phases.air.diffusivity);
+    match &case.concentration {
+        Some(c) => ConcentrationParams {
+            form: c.form,
+            fixed_particles: c.fixed_particles,
+            active: d_max > 0.0 || c.initial.is_some(),
+            normalise: c.normalise,
+        },
+        None => ConcentrationParams { active: d_max > 0.0, ..Default::default() },
+    }
+}
+
+/// The initial Gaussian of a validated case: w² = 4·D·t0 (D from the field or
+/// the water) or the explicit width squared.
+pub fn initial_field(case: &Case) -> Option<Gaussian> {
+    let g = case.concentration.as_ref()?.initial?;
+    let width2 = match (g.t0, g.width) {
+        (Some(t0), _) => 4.0 * g.diffusivity.unwrap_or(case.phases.water.diffusivity) * t0,
+        (None, Some(w)) => w * w,
+        (None, None) => return None,
+    };
+    Some(Gaussian { cx: g.cx, cz: g.cz, amplitude: g.amplitude, width2 })
+}
+
+/// Deterministic pseudo-random pair in [−1, 1)² for particle `i` (splitmix64 of
+/// the seed and the index): the lattice jitter.
+fn jitter(seed: u64, i: u64) -> (f64, f64) {
+    let mix = |mut z: u64| {
+        z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    };
+    let unit = |z: u64| (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
+    let a = mix(seed.wrapping_mul(0x1_0000_0001).wrapping_add(2 * i));
+    let b = mix(a ^ (2 * i + 1));
+    (unit(a), unit(b))
 }
 
 /// Two Adami dummy candidates closer than this fraction of Δx are one particle

@@ -26,6 +26,45 @@ fn finite(v: f64, file: &str, field: &str, unit: &str) -> Result<()> {
     check(v.is_finite(), file, field, || format!("{v} must be a finite number [{unit}]"))
 }
 
+/// Largest lattice jitter, as a fraction of Δx (particles must not swap sites).
+pub const MAX_JITTER: f64 = 0.5;
+
+/// The `[concentration]` table: the initial Gaussian's centre, peak and width
+/// (exactly one of `t0` and `width`), and a diffusivity for fixed particles.
+fn validate_concentration(c: &Case, file: &str) -> Result<()> {
+    let Some(cs) = &c.concentration else { return Ok(()) };
+    let d_max = c.phases.water.diffusivity.max(c.phases.air.diffusivity);
+    check(!cs.fixed_particles || d_max > 0.0, file, "concentration.fixed_particles", || {
+        "true needs phases.water.diffusivity or phases.air.diffusivity > 0 [m^2/s] (the diffusive limit sets Δt)".into()
+    })?;
+    let Some(g) = &cs.initial else { return Ok(()) };
+    finite(g.cx, file, "concentration.initial.cx", "m")?;
+    finite(g.cz, file, "concentration.initial.cz", "m")?;
+    finite(g.amplitude, file, "concentration.initial.amplitude", "kg/m^3")?;
+    match (g.t0, g.width) {
+        (Some(_), Some(_)) => {
+            return Err(SphError::input(file, "concentration.initial.width", "give either t0 (w² = 4·D·t0) or width, not both"));
+        }
+        (None, None) => {
+            return Err(SphError::input(file, "concentration.initial.t0", "missing: give t0 [s] (w² = 4·D·t0, eq. 30 has t0 = 1) or width [m]"));
+        }
+        (Some(t0), None) => {
+            positive(t0, file, "concentration.initial.t0", "s")?;
+            match g.diffusivity {
+                Some(d) => positive(d, file, "concentration.initial.diffusivity", "m^2/s")?,
+                None => check(c.phases.water.diffusivity > 0.0, file, "concentration.initial.diffusivity", || {
+                    "missing, and phases.water.diffusivity is 0: the width 4·D·t0 needs a D > 0 [m^2/s]".into()
+                })?,
+            }
+        }
+        (None, Some(w)) => {
+            positive(w, file, "concentration.initial.width", "m")?;
+            check(g.diffusivity.is_none(), file, "concentration.initial.diffusivity", || "only used with t0 (remove it or give t0 instead of width)".into())?;
+        }
+    }
+    Ok(())
+}
+
 /// Axis-aligned bounding box (x_min, x_max, z_min, z_max) of a fluid block.
 pub fn block_bbox(b: &FluidBlock) -> (f64, f64, f64, f64) {
     match b.shape {
@@ -76,7 +115,12 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
         if let Some(c0) = ph.c0 {
             positive(c0, file, &format!("phases.{name}.c0"), "m/s")?;
         }
+        non_negative(ph.diffusivity, file, &format!("phases.{name}.diffusivity"), "m^2/s")?;
     }
+    check(n.lattice_jitter.is_finite() && (0.0..MAX_JITTER).contains(&n.lattice_jitter), file, "numerics.lattice_jitter", || {
+        format!("{} must be in [0, {MAX_JITTER}) (a fraction of Δx)", n.lattice_jitter)
+    })?;
+    validate_concentration(c, file)?;
     check(c.phases.water.rho0 > c.phases.air.rho0, file, "phases.air.rho0", || {
         format!("{} must be below phases.water.rho0 = {} (the liquid is the denser phase)", c.phases.air.rho0, c.phases.water.rho0)
     })?;

@@ -9,7 +9,10 @@ use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 /// CSV header: every column with its unit.
-pub const CSV_HEADER: &str = "x [m],z [m],vx [m/s],vz [m/s],rho [kg/m^3],p [Pa],phase";
+pub const CSV_HEADER: &str = "x [m],z [m],vx [m/s],vz [m/s],rho [kg/m^3],p [Pa],phase,C [kg/m^3]";
+
+/// Column index of `C [kg/m^3]` in a frame.
+const CONC_COLUMN: usize = 7;
 
 /// Extra per-particle columns of a frame (e.g. colour and curvature with surface
 /// tension on): a header with its unit and one value per fluid particle (wall
@@ -45,7 +48,7 @@ pub fn frame_csv_with(p: &Particles, extra: &[ExtraColumn]) -> String {
     }
     s.push('\n');
     for i in 0..p.len() {
-        let _ = write!(s, "{:e},{:e},{:e},{:e},{:e},{:e},{}", p.x[i], p.z[i], p.vx[i], p.vz[i], p.rho[i], p.p[i], p.phase[i].name());
+        let _ = write!(s, "{:e},{:e},{:e},{:e},{:e},{:e},{},{:e}", p.x[i], p.z[i], p.vx[i], p.vz[i], p.rho[i], p.p[i], p.phase[i].name(), p.conc[i]);
         for c in extra {
             let _ = write!(s, ",{:e}", c.at(i));
         }
@@ -99,8 +102,9 @@ impl FrameWriter {
 }
 
 /// Read a frame CSV written by [`frame_csv`] back into particles (positions,
-/// velocities, density, pressure, phase; masses and wall normals are not stored
-/// and come back as zero).
+/// velocities, density, pressure, phase, concentration (0 in frames written
+/// before it existed); masses and wall normals are not stored and come back as
+/// zero).
 pub fn read_frame_csv(path: &Path) -> Result<Particles> {
     let file = path.display().to_string();
     let mut rd = csv::Reader::from_path(path).map_err(|e| SphError::input(&file, "(csv)", e.to_string()))?;
@@ -124,8 +128,10 @@ pub fn read_frame_csv(path: &Path) -> Result<Particles> {
             walls.push(v);
             continue;
         }
+        let conc = if rec.len() > CONC_COLUMN { num(CONC_COLUMN)? } else { 0.0 };
         p.push_fluid(v[0], v[1], v[4], 0.0, phase);
         let i = p.len() - 1;
+        p.conc[i] = conc;
         p.vx[i] = v[2];
         p.vz[i] = v[3];
         p.p[i] = v[5];
@@ -148,6 +154,7 @@ mod tests {
         p.push_wall(0.0, 0.0, 0.0, 1.0);
         p.vx[0] = -0.25;
         p.p[1] = 3.5;
+        p.conc[1] = 0.125;
         let dir = std::env::temp_dir().join(format!("sph_frame_{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("f.csv");
@@ -158,6 +165,7 @@ mod tests {
         assert_eq!(q.rho[..2], p.rho[..2]);
         assert_eq!(q.p[..2], p.p[..2]);
         assert_eq!(q.phase, p.phase);
+        assert_eq!(q.conc[..2], p.conc[..2]);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
@@ -170,7 +178,7 @@ mod tests {
         let text = frame_csv_with(&p, &[ExtraColumn { header: "colour [-]", name: "colour", values: &c }]);
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines[0], format!("{CSV_HEADER},colour [-]"));
-        assert!(lines[1].ends_with(",water,1e0"));
-        assert!(lines[2].ends_with(",wall,0e0"), "walls get 0: {}", lines[2]);
+        assert!(lines[1].ends_with(",water,0e0,1e0"));
+        assert!(lines[2].ends_with(",wall,0e0,0e0"), "walls get 0: {}", lines[2]);
     }
 }

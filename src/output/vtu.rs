@@ -5,7 +5,8 @@ use crate::particles::Particles;
 use std::fmt::Write;
 
 /// One `.vtu` document for all particles (fluid and wall). Point data: velocity
-/// [m/s], density [kg/m³], pressure [Pa], phase (0 water, 1 air, 2 wall).
+/// [m/s], density [kg/m³], pressure [Pa], phase (0 water, 1 air, 2 wall),
+/// concentration C [kg/m³].
 pub fn vtu_document(p: &Particles, extra: &[super::frames::ExtraColumn]) -> String {
     let n = p.len();
     let mut s = String::with_capacity(200 + n * 160);
@@ -27,6 +28,10 @@ pub fn vtu_document(p: &Particles, extra: &[super::frames::ExtraColumn]) -> Stri
     s.push_str("</DataArray>\n<DataArray type=\"Int32\" Name=\"phase\" format=\"ascii\">\n");
     for i in 0..n {
         let _ = writeln!(s, "{}", p.phase[i] as i32);
+    }
+    s.push_str("</DataArray>\n<DataArray type=\"Float64\" Name=\"concentration\" format=\"ascii\">\n");
+    for i in 0..n {
+        let _ = writeln!(s, "{:e}", p.conc[i]);
     }
     for c in extra {
         let _ = writeln!(s, "</DataArray>\n<DataArray type=\"Float64\" Name=\"{}\" format=\"ascii\">", c.name);
@@ -75,8 +80,8 @@ mod tests {
         p.push_wall(0.0, 0.0, 0.0, 1.0);
         let d = vtu_document(&p, &[]);
         assert!(d.contains("NumberOfPoints=\"2\" NumberOfCells=\"2\""));
-        assert_eq!(d.matches("<DataArray").count(), 8);
-        assert_eq!(d.matches("</DataArray>").count(), 8);
+        assert_eq!(d.matches("<DataArray").count(), 9);
+        assert_eq!(d.matches("</DataArray>").count(), 9);
         let c = pvd_document(&[(0.0, "frames/frame_00000.vtu".into())]);
         assert!(c.contains("file=\"frames/frame_00000.vtu\""));
     }

@@ -37,7 +37,7 @@ mod tests {
     use super::*;
     fn water() -> PhaseConstants {
         let c0 = 22.15;
-        PhaseConstants { rho0: 1000.0, gamma: 7.0, beta: tait_beta(1000.0, c0, 7.0), c0, nu: 1e-6 }
+        PhaseConstants { rho0: 1000.0, gamma: 7.0, beta: tait_beta(1000.0, c0, 7.0), c0, nu: 1e-6, diffusivity: 0.0 }
     }
     #[test]
     fn round_trip() {

@@ -288,8 +288,8 @@ mod tests {
     fn params() -> SolverParams {
         let c0 = 10.0 * (G * 0.5f64).sqrt();
         let beta = tait_beta(1000.0, c0, 7.0);
-        let water = PhaseConstants { rho0: 1000.0, gamma: 7.0, beta, c0, nu: 1e-6 };
-        let air = PhaseConstants { rho0: 1.2, gamma: 1.4, beta, c0: tait_c0(1.2, beta, 1.4), nu: 1.5e-5 };
+        let water = PhaseConstants { rho0: 1000.0, gamma: 7.0, beta, c0, nu: 1e-6, diffusivity: 0.0 };
+        let air = PhaseConstants { rho0: 1.2, gamma: 1.4, beta, c0: tait_c0(1.2, beta, 1.4), nu: 1.5e-5, diffusivity: 0.0 };
         SolverParams {
             dx: DX,
             h: 1.3 * DX,
@@ -305,6 +305,7 @@ mod tests {
             continuity: ContinuityForm::Volume,
             wall_model: WallModel::Adami,
             wall: WallParams { spacing: DX, still_water_level: DEPTH, still_water_depth: DEPTH, tangential: WallTangential::Partition },
+            concentration: Default::default(),
             phases: [water, air],
         }
     }

@@ -2,6 +2,7 @@
 //! equation of Zamanipour, Omidvar & Tayebi (2017) they implement. Pair terms are
 //! small inline functions; `crate::rates` fuses them into one gather pass.
 
+pub mod concentration;
 pub mod continuity;
 pub mod eos;
 pub mod generalized_wall;
