@@ -158,7 +158,7 @@ pub fn check(study: &Study, profile: Profile, refs: &RefData, run: &RunResult, m
     let value = run.metric(metric);
     let reference = reference_of(study, refs, run, metric);
     let (mut texts, mut pass) = (Vec::new(), true);
-    for b in study.spec.bound.iter().filter(|b| b.metric == metric && b.applies(profile)) {
+    for b in study.spec.bound.iter().filter(|b| b.metric == metric && b.applies(profile) && b.applies_to(run)) {
         let scale = if b.times == TIMES_ONE {
             String::new()
         } else {

@@ -37,13 +37,14 @@
 //! value = 0.05
 //! times = "sqrt_g_a"                   # one (default), reference, or a scale of the analysis
 //! profiles = ["standard", "paper"]     # default: every profile
+//! variants = ["consistent"]            # only runs with these variant labels (default: all)
 //!
 //! [convergence]                        # observed order of a metric along a numeric axis
 //! metric = "mean_error_26"
 //! axis = "numerics.dx"
 //!
 //! [[plot]]
-//! kind = "metric_vs_axis"              # profile | profile_overlay | metric_vs_time | metric_vs_axis | snapshots
+//! kind = "metric_vs_axis"              # profile | profile_overlay | metric_vs_time | metric_vs_axis | snapshots | scatter
 //! metric = "mean_error_26"
 //! axis = "numerics.dx"
 //! log = true
@@ -262,11 +263,19 @@ pub struct Bound {
     pub times: String,
     /// Profiles the bound applies to (default: all).
     pub profiles: Option<Vec<Profile>>,
+    /// Only runs with a sweep coordinate of each of these labels (variant names,
+    /// e.g. ["consistent", "lattice"]); every run when absent.
+    #[serde(default)]
+    pub variants: Option<Vec<String>>,
 }
 
 impl Bound {
     pub fn applies(&self, p: Profile) -> bool {
         self.profiles.as_ref().is_none_or(|v| v.contains(&p))
+    }
+    /// Whether the bound checks `run` (it has every one of `variants` among its coordinates).
+    pub fn applies_to(&self, run: &super::result::RunResult) -> bool {
+        self.variants.as_ref().is_none_or(|vs| vs.iter().all(|v| run.coords.iter().any(|k| &k.label == v)))
     }
 }
 
@@ -296,6 +305,9 @@ pub enum PlotKind {
     /// Particle scatter plots at chosen `times`, coloured by `field` (default
     /// phase), one picture per run with a panel per time (Fig. 11).
     Snapshots,
+    /// The particles coloured by a field at the analysis' chosen times (the
+    /// rising bubble's C, the paper's Fig. 13), one plot per run and time.
+    Scatter,
 }
 
 #[derive(Debug, Clone, PartialEq, Deserialize)]

@@ -197,7 +197,8 @@ fn bounds_text(c: &Ctx) -> String {
             .as_ref()
             .map_or("every profile".to_string(), |v| v.iter().map(|p| p.name()).collect::<Vec<_>>().join(", "));
         let applies = if b.applies(c.profile) { "" } else { " — not applied in this profile" };
-        let _ = writeln!(s, "- `{}` {} {} × {} ({profiles}){applies}", b.metric, b.op.symbol(), b.value, b.times);
+        let only = b.variants.as_ref().map_or(String::new(), |v| format!(", runs {} only", v.join(" + ")));
+        let _ = writeln!(s, "- `{}` {} {} × {} ({profiles}{only}){applies}", b.metric, b.op.symbol(), b.value, b.times);
     }
     s
 }

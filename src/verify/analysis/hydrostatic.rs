@@ -206,6 +206,7 @@ fn profile(p: &Particles, col: &HydrostaticColumn, dx: f64) -> ProfileData {
         selection: format!("fluid particles with |x − x_c| ≤ Δx = {dx} m, x_c the middle of the fluid"),
         points,
         ref_curve: [bottom, col.level, col.top].iter().map(|&z| [z, col.pressure(z)]).collect(),
+        more_refs: Vec::new(),
     }
 }
 
@@ -258,6 +259,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         series,
         profile: Some(profile(&p, &col, summary.solver.dx)),
         snapshots: Vec::new(),
+        scatter: Vec::new(),
     })
 }
 

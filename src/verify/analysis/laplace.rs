@@ -130,8 +130,9 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         selection: format!("fluid particles within Δx = {dx} m of the horizontal line through the drop's centre, by distance from the centre"),
         points,
         ref_curve: vec![[0.0, exact], [r, exact], [r, 0.0], [far, 0.0]],
+        more_refs: Vec::new(),
     };
-    Ok(Measured { metrics, scales, series, profile: Some(profile), snapshots: Vec::new() })
+    Ok(Measured { metrics, scales, series, profile: Some(profile), snapshots: Vec::new(), scatter: Vec::new() })
 }
 
 #[cfg(test)]

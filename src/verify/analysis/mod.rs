@@ -6,11 +6,13 @@
 //! sweep, reference, bound, plot and report machinery is shared.
 
 pub mod dam_break;
+pub mod diffusion;
 pub mod hydrostatic;
 pub mod laplace;
 pub mod measured;
+pub mod rising_bubble;
 
-pub use measured::{Measured, ProfileData, ProfilePoint, Series};
+pub use measured::{Measured, ProfileData, ProfilePoint, RefCurve, ScatterFrame, Series};
 
 use crate::case::Case;
 use crate::error::Result;
@@ -52,6 +54,11 @@ pub enum AnalysisKind {
     Laplace,
     /// Dam break: surge front and residual column height against experiments.
     DamBreak,
+    /// Pure diffusion of a Gaussian on fixed particles (eqs. 21–23): effective D,
+    /// errors against the exact 2D solution, solute conservation, extrema.
+    Diffusion,
+    /// The rising bubble with concentration (eqs. 30–32, Figs. 13–16).
+    RisingBubble,
 }
 
 impl AnalysisKind {
@@ -61,6 +68,8 @@ impl AnalysisKind {
             AnalysisKind::Hydrostatic => hydrostatic::METRICS,
             AnalysisKind::Laplace => laplace::METRICS,
             AnalysisKind::DamBreak => dam_break::METRICS,
+            AnalysisKind::Diffusion => diffusion::METRICS,
+            AnalysisKind::RisingBubble => rising_bubble::METRICS,
         }
     }
     /// Time series (one value per frame).
@@ -69,6 +78,8 @@ impl AnalysisKind {
             AnalysisKind::Hydrostatic => hydrostatic::SERIES,
             AnalysisKind::Laplace => laplace::SERIES,
             AnalysisKind::DamBreak => dam_break::SERIES,
+            AnalysisKind::Diffusion => diffusion::SERIES,
+            AnalysisKind::RisingBubble => rising_bubble::SERIES,
         }
     }
     /// Scales a bound's `times` may name.
@@ -77,6 +88,8 @@ impl AnalysisKind {
             AnalysisKind::Hydrostatic => hydrostatic::SCALES,
             AnalysisKind::Laplace => laplace::SCALES,
             AnalysisKind::DamBreak => dam_break::SCALES,
+            AnalysisKind::Diffusion => diffusion::SCALES,
+            AnalysisKind::RisingBubble => rising_bubble::SCALES,
         }
     }
     /// Text for the report: what is measured and how (definitions, exclusions).
@@ -85,6 +98,8 @@ impl AnalysisKind {
             AnalysisKind::Hydrostatic => hydrostatic::METHOD,
             AnalysisKind::Laplace => laplace::METHOD,
             AnalysisKind::DamBreak => dam_break::METHOD,
+            AnalysisKind::Diffusion => diffusion::METHOD,
+            AnalysisKind::RisingBubble => rising_bubble::METHOD,
         }
     }
     /// Measure one run in `dir` (frames and run.json), made from `case`.
@@ -93,6 +108,8 @@ impl AnalysisKind {
             AnalysisKind::Hydrostatic => hydrostatic::analyse(dir, case, summary),
             AnalysisKind::Laplace => laplace::analyse(dir, case, summary),
             AnalysisKind::DamBreak => dam_break::analyse(dir, case, summary),
+            AnalysisKind::Diffusion => diffusion::analyse(dir, case, summary),
+            AnalysisKind::RisingBubble => rising_bubble::analyse(dir, case, summary),
         }
     }
     /// Unit of a scalar metric, series or scale by name.

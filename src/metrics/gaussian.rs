@@ -1,0 +1,90 @@
+//! Analytical solutions for a Gaussian of solute (Zamanipour et al. 2017,
+//! eqs. (30)–(32); FORMULATION §4–5) and the field measures the concentration
+//! analyses share. A Gaussian of peak A and width² 4D·t_0 at t = 0:
+//! - exact 2D pure diffusion: C = A·t_0/(t + t_0)·exp(−r²/(4D(t + t_0)));
+//! - the paper's (31): C = c_0/√(t + t_0)·exp(−r²/(4D(t + t_0))), c_0 = A√t_0
+//!   (the 1D decay rate; with A = 1 and t_0 = 1 s, c_0 = 1 kg s^½/m³ as printed),
+//!   its centre moving up at the rise velocity V of (32).
+
+use crate::particles::Particles;
+
+/// A diffusing Gaussian: peak A [kg/m³] at t = 0, age t_0 [s], D [m²/s], centre
+/// (x_0, z_0) [m] at t = 0, rising at V [m/s] (0 for pure diffusion).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiffusingGaussian {
+    pub amplitude: f64,
+    pub t0: f64,
+    pub d: f64,
+    pub cx: f64,
+    pub cz: f64,
+    pub rise: f64,
+}
+
+impl DiffusingGaussian {
+    /// exp(−r²/(4D(t+t_0))) about the (moving) centre.
+    fn shape(&self, t: f64, x: f64, z: f64) -> f64 {
+        let r2 = (x - self.cx).powi(2) + (z - self.cz - self.rise * t).powi(2);
+        (-r2 / (4.0 * self.d * (t + self.t0))).exp()
+    }
+    /// The exact 2D solution of pure diffusion [kg/m³].
+    pub fn exact_2d(&self, t: f64, x: f64, z: f64) -> f64 {
+        self.amplitude * self.t0 / (t + self.t0) * self.shape(t, x, z)
+    }
+    /// The paper's analytical form (31) [kg/m³].
+    pub fn paper_31(&self, t: f64, x: f64, z: f64) -> f64 {
+        self.amplitude * (self.t0 / (t + self.t0)).sqrt() * self.shape(t, x, z)
+    }
+}
+
+/// The rise velocity (32), V = ½√(g r (ρ_l − ρ_g)/ρ_l) [m/s].
+pub fn rise_velocity_32(g: f64, r: f64, rho_l: f64, rho_g: f64) -> f64 {
+    0.5 * (g * r * (rho_l - rho_g) / rho_l).sqrt()
+}
+
+/// Volume m_i/ρ_i [m²] of fluid particle i, with m_i = ρ_0,phase·Δx² (frames do
+/// not store masses).
+pub fn volume(p: &Particles, i: usize, rho0: [f64; 2], dx: f64) -> f64 {
+    rho0[p.phase[i].fluid_index()] * dx * dx / p.rho[i]
+}
+
+/// Σ C_i V_i [kg/m] and the second moment Σ C V r² / Σ C V [m²] about (cx, cz).
+pub fn solute_and_moment(p: &Particles, rho0: [f64; 2], dx: f64, centre: (f64, f64)) -> (f64, f64) {
+    let (mut s, mut m) = (0.0, 0.0);
+    for i in 0..p.n_fluid {
+        let cv = p.conc[i] * volume(p, i, rho0, dx);
+        s += cv;
+        m += cv * ((p.x[i] - centre.0).powi(2) + (p.z[i] - centre.1).powi(2));
+    }
+    (s, m / s)
+}
+
+/// Relative L2 error sqrt(Σ V (C − C_ref)² / Σ V C_ref²) [-] and the largest
+/// |C − C_ref| [kg/m³] over the given particles.
+pub fn errors(pairs: impl Iterator<Item = (f64, f64, f64)>) -> (f64, f64) {
+    let (mut num, mut den, mut max) = (0.0, 0.0, 0.0f64);
+    for (v, c, c_ref) in pairs {
+        num += v * (c - c_ref).powi(2);
+        den += v * c_ref * c_ref;
+        max = max.max((c - c_ref).abs());
+    }
+    ((num / den).sqrt(), max)
+}
+
+/// (min, max) of C over the fluid particles [kg/m³].
+pub fn extrema(p: &Particles) -> (f64, f64) {
+    p.conc[..p.n_fluid].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &c| (a.min(c), b.max(c)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn forms_agree_at_t0_and_decay_as_stated() {
+        let g = DiffusingGaussian { amplitude: 1.0, t0: 1.0, d: 1e-3, cx: 0.0, cz: 0.0, rise: 0.0 };
+        assert_eq!(g.exact_2d(0.0, 0.0, 0.0), 1.0);
+        assert_eq!(g.paper_31(0.0, 0.0, 0.0), 1.0);
+        assert!((g.exact_2d(1.0, 0.0, 0.0) - 0.5).abs() < 1e-15);
+        assert!((g.paper_31(1.0, 0.0, 0.0) - 0.5f64.sqrt()).abs() < 1e-15);
+        assert!((rise_velocity_32(9.81, 0.2, 1000.0, 1.2) - 0.5 * (9.81f64 * 0.2 * 0.9988).sqrt()).abs() < 1e-12);
+    }
+}
