@@ -2,7 +2,8 @@
 //! separate from the forces (PySPH style). With rates evaluated at φ^n:
 //! predictor φ^{n+½} = φ^n + ½Δt·rate(φ^n); corrector φ^{n+½} = φ^n + ½Δt·rate(φ^{n+½});
 //! final φ^{n+1} = 2φ^{n+½} − φ^n = φ^n + Δt·rate(φ^{n+½}), for φ ∈ {v, ρ, r, C}.
-//! With `concentration.fixed_particles` only C is advanced (no Shepard filter,
+//! The filter rescales C with ρ so that each particle's solute C_i m_i/ρ_i is
+//! unchanged by it. With `concentration.fixed_particles` only C is advanced (no Shepard filter,
 //! positions, velocities and densities untouched).
 //! Two rate evaluations per step. Δt comes from the rates at φ^n
 //! ([`crate::timestep`]). The per-phase Shepard filter runs at the start of every
@@ -100,7 +101,17 @@ impl Integrator {
         }
         if params.shepard_period > 0 && self.step > 0 && self.step % params.shepard_period as u64 == 0 {
             self.nl.update(p);
+            let conc = params.concentration.active;
+            if conc {
+                self.rho0.copy_from_slice(&p.rho[..n]);
+            }
             shepard_filter(p, &self.nl, params.h, &mut self.scratch);
+            if conc {
+                // keep each particle's solute C_i m_i/ρ_i: C/ρ is unchanged by the filter
+                for i in 0..n {
+                    p.conc[i] *= p.rho[i] / self.rho0[i];
+                }
+            }
         }
         self.eval(p, params);
         let ts = time_step(p, &self.rates, params);
