@@ -48,7 +48,7 @@ mod tests {
     use super::*;
     use crate::physics::eos::{tait_beta, tait_density};
     fn water() -> PhaseConstants {
-        PhaseConstants { rho0: 1000.0, gamma: 7.0, beta: tait_beta(1000.0, 20.0, 7.0), c0: 20.0, nu: 1e-6 }
+        PhaseConstants { rho0: 1000.0, gamma: 7.0, beta: tait_beta(1000.0, 20.0, 7.0), c0: 20.0, nu: 1e-6, diffusivity: 0.0 }
     }
     #[test]
     fn hydrostatic_pair_gives_no_flux_and_a_denser_neighbour_raises_the_density() {

@@ -46,7 +46,7 @@ pub const METRICS: &[MetricInfo] = &[
         about: "water particles in the mean error (26); none is excluded",
     },
     MetricInfo {
-        name: "air_pressure_mean_end",
+        name: "air_pressure_mean",
         unit: "Pa",
         about: "mean pressure of the air particles at the last frame (hydrostatic: ρ_air g × half the air's height, a few Pa)",
     },
@@ -216,6 +216,7 @@ fn profile(p: &Particles, col: &HydrostaticColumn, dx: f64) -> ProfileData {
         selection: format!("fluid particles with |x − x_c| ≤ Δx = {dx} m, x_c the middle of the fluid"),
         points,
         ref_curve: [bottom, col.level, col.top].iter().map(|&z| [z, col.pressure(z)]).collect(),
+        more_refs: Vec::new(),
     }
 }
 
@@ -254,7 +255,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         ("relative_error", e.relative_error_percent),
         ("relative_error_excluded", e.excluded_above_level as f64),
         ("n_water", e.n_water as f64),
-        ("air_pressure_mean_end", mean_pressure_of(&p, Phase::Air)),
+        ("air_pressure_mean", mean_pressure_of(&p, Phase::Air)),
         ("max_speed_end", p.max_fluid_speed()),
         ("max_speed_water_end", max_speed_of(&p, Phase::Water)),
         ("max_speed_air_end", max_speed_of(&p, Phase::Air)),
@@ -281,6 +282,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         series,
         profile: Some(profile(&p, &col, summary.solver.dx)),
         snapshots: Vec::new(),
+        scatter: Vec::new(),
     })
 }
 
