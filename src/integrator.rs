@@ -9,7 +9,7 @@
 //! ([`crate::timestep`]). The per-phase Shepard filter runs at the start of every
 //! N-th step. All buffers are sized once; a step does not allocate.
 
-use crate::neighbours::NeighbourList;
+use crate::neighbours::{NeighbourList, NeighbourState};
 use crate::params::{SolverParams, WallModel};
 use crate::particles::Particles;
 use crate::physics::generalized_wall::GeneralizedWalls;
@@ -17,6 +17,20 @@ use crate::physics::shepard::shepard_filter;
 use crate::physics::surface_tension::InterfaceFields;
 use crate::rates::{concentration_norms, evaluate_with, update_pressure, AuxFields, Rate};
 use crate::timestep::{time_step, TimeStep};
+use serde::{Deserialize, Serialize};
+
+/// What the integrator carries from one step to the next besides the particles:
+/// time, step count (which also drives the Shepard period) and the neighbour
+/// list's reference state. Everything else it holds (rates, φ^n, wall and
+/// interface fields, scratch) is recomputed within each step before it is read.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IntegratorState {
+    /// Time [s].
+    pub t: f64,
+    /// Steps taken.
+    pub step: u64,
+    pub neighbours: NeighbourState,
+}
 
 /// Skin of the neighbour list as a fraction of h.
 pub const SKIN_FRACTION: f64 = 0.15;
@@ -73,6 +87,27 @@ impl Integrator {
             conc0: vec![0.0; n],
             scratch: vec![0.0; n],
         }
+    }
+
+    /// The state to save between steps.
+    pub fn state(&self) -> IntegratorState {
+        IntegratorState { t: self.t, step: self.step, neighbours: self.nl.state() }
+    }
+
+    /// An integrator that continues from `s` with particles `p` exactly as the
+    /// one that saved it would have (`s` must belong to `p`: same fluid count).
+    pub fn from_state(p: &Particles, params: &SolverParams, s: &IntegratorState) -> Self {
+        let mut integ = Self::new(p, params);
+        integ.nl.restore(p, &s.neighbours);
+        integ.t = s.t;
+        integ.step = s.step;
+        // the Adami transposition is keyed on the build count: redo it from the
+        // restored list
+        integ.walls = GeneralizedWalls::default();
+        if params.wall_model == WallModel::Adami {
+            integ.walls.update(p, &integ.nl, params);
+        }
+        integ
     }
 
     /// Evaluate rates at the current state (refreshing pressures, lists and, with

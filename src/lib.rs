@@ -28,6 +28,7 @@ pub mod particles;
 pub mod physics;
 pub mod rates;
 pub mod report;
+pub mod resume;
 pub mod run;
 pub mod timestep;
 pub mod verify;

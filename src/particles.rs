@@ -33,8 +33,10 @@ impl Phase {
     pub const ALL: [Phase; 3] = [Phase::Water, Phase::Air, Phase::Wall];
 }
 
-/// Structure of arrays. All vectors have length `len()`.
-#[derive(Debug, Clone, Default, PartialEq)]
+/// Structure of arrays. All vectors have length `len()`. Serialisable as a whole
+/// (checkpoints store every field, so a field added here is saved and restored
+/// without further code).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Particles {
     /// Position x [m].
     pub x: Vec<f64>,

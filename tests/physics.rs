@@ -140,7 +140,7 @@ fn printed_continuity_blows_up_at_density_ratio_833() {
     // after writing the last good state and run.json.
     let c = common::still_water(&["numerics.dx=0.05", "numerics.continuity=\"mass\"", "time.end=0.05"]);
     let dir = common::temp_dir("printed_continuity");
-    let opts = RunOptions { out: dir.clone(), progress: false, vtu: false };
+    let opts = RunOptions { vtu: false, ..RunOptions::new(dir.clone()) };
     let e = run_case(&c, "still_water.toml", &opts).unwrap_err();
     match &e {
         SphError::Blowup { step, particle, .. } => {
@@ -169,7 +169,7 @@ fn coarse_still_water_stays_in_its_tank() {
     use twophase_sph::metrics::hydrostatic::{hydrostatic_errors, HydrostaticColumn};
     let c = common::still_water(&["numerics.dx=0.05", "time.end=0.5", "time.output_interval=0.25"]);
     let dir = common::temp_dir("coarse_still_water");
-    let o = run_case(&c, "still_water.toml", &RunOptions { out: dir, progress: false, vtu: true }).unwrap();
+    let o = run_case(&c, "still_water.toml", &RunOptions::new(dir)).unwrap();
     let s = &o.summary;
     assert_eq!(s.status, "ok");
     assert_eq!(s.frames, 3);

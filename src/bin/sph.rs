@@ -1,10 +1,12 @@
-//! `sph`: run one case file. `sph run CASE.toml --out DIR [--set k=v ...]`.
+//! `sph`: run one case file. `sph run CASE.toml --out DIR [--set k=v ...]
+//! [--checkpoint-steps K] [--checkpoint-seconds S]`; continue a killed run with
+//! `sph run CASE.toml --resume DIR [--set k=v ...]` (the same case and overrides).
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use twophase_sph::case::load_case;
-use twophase_sph::run::{run_case, RunOptions};
+use twophase_sph::run::{run_case, CheckpointPolicy, RunOptions};
 use twophase_sph::SphError;
 
 #[derive(Parser)]
@@ -20,9 +22,19 @@ enum Cmd {
     Run {
         /// Case file (TOML).
         case: PathBuf,
-        /// Output folder.
+        /// Output folder (optional with --resume, which names it).
         #[arg(long)]
-        out: PathBuf,
+        out: Option<PathBuf>,
+        /// Continue the run in this output folder from its newest valid checkpoint
+        /// (same case and --set overrides as the run that wrote it).
+        #[arg(long, value_name = "DIR")]
+        resume: Option<PathBuf>,
+        /// Write a checkpoint every K steps (overrides the case's checkpoint.steps).
+        #[arg(long, value_name = "K")]
+        checkpoint_steps: Option<u64>,
+        /// Write a checkpoint every S seconds of wall time (overrides checkpoint.seconds).
+        #[arg(long, value_name = "S")]
+        checkpoint_seconds: Option<f64>,
         /// Override a case field: --set numerics.dx=0.01 (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
@@ -89,6 +101,73 @@ fn set_threads(n: Option<usize>) -> Result<(), SphError> {
     Ok(())
 }
 
+/// The output folder and whether to resume, from --out and --resume.
+fn out_folder(out: Option<PathBuf>, resume: Option<PathBuf>) -> Result<(PathBuf, bool), SphError> {
+    match (out, resume) {
+        (Some(o), None) => Ok((o, false)),
+        (None, Some(r)) => Ok((r, true)),
+        (Some(o), Some(r)) if o == r => Ok((r, true)),
+        (Some(o), Some(r)) => Err(SphError::Usage(format!("--out {} and --resume {} name different folders (give one)", o.display(), r.display()))),
+        (None, None) => Err(SphError::Usage("sph run needs --out DIR (or --resume DIR)".into())),
+    }
+}
+
+/// The case's checkpoint settings with the command line's on top.
+fn checkpoint_policy(case: &twophase_sph::case::Case, steps: Option<u64>, seconds: Option<f64>) -> Result<CheckpointPolicy, SphError> {
+    let mut p = CheckpointPolicy::from_case(case);
+    if let Some(k) = steps {
+        if k == 0 {
+            return Err(SphError::Usage("--checkpoint-steps must be at least 1".into()));
+        }
+        p.every_steps = Some(k);
+    }
+    if let Some(s) = seconds {
+        if !(s.is_finite() && s > 0.0) {
+            return Err(SphError::Usage(format!("--checkpoint-seconds {s}: expected a positive number of seconds")));
+        }
+        p.every_seconds = Some(s);
+    }
+    Ok(p)
+}
+
+/// Arguments of `sph run` (beyond the thread count).
+struct RunArgs {
+    case: PathBuf,
+    out: Option<PathBuf>,
+    resume: Option<PathBuf>,
+    sets: Vec<String>,
+    checkpoint_steps: Option<u64>,
+    checkpoint_seconds: Option<f64>,
+    no_vtu: bool,
+    quiet: bool,
+}
+
+fn run(a: RunArgs) -> Result<(), SphError> {
+    let (out, resume) = out_folder(a.out, a.resume)?;
+    let c = load_case(&a.case, &a.sets)?;
+    let opts = RunOptions {
+        out: out.clone(),
+        progress: !a.quiet,
+        vtu: !a.no_vtu,
+        checkpoint: checkpoint_policy(&c, a.checkpoint_steps, a.checkpoint_seconds)?,
+        resume,
+    };
+    let o = run_case(&c, &a.case.display().to_string(), &opts)?;
+    let s = &o.summary;
+    eprintln!(
+        "{}: {} steps to t = {:.4} s, dt {:.3e}..{:.3e} s, {:.3e} particle-steps/s on {} threads; wrote {}",
+        s.case,
+        s.steps,
+        s.t_end,
+        s.dt_min,
+        s.dt_max,
+        s.particle_steps_per_s,
+        s.threads,
+        out.display()
+    );
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
@@ -98,24 +177,9 @@ fn main() -> ExitCode {
         }
     };
     let res = match cli.cmd {
-        Cmd::Run { case, out, sets, threads, no_vtu, quiet } => set_threads(threads).and_then(|_| {
-            let c = load_case(&case, &sets)?;
-            let opts = RunOptions { out: out.clone(), progress: !quiet, vtu: !no_vtu };
-            let o = run_case(&c, &case.display().to_string(), &opts)?;
-            let s = &o.summary;
-            eprintln!(
-                "{}: {} steps to t = {:.4} s, dt {:.3e}..{:.3e} s, {:.3e} particle-steps/s on {} threads; wrote {}",
-                s.case,
-                s.steps,
-                s.t_end,
-                s.dt_min,
-                s.dt_max,
-                s.particle_steps_per_s,
-                s.threads,
-                out.display()
-            );
-            Ok(())
-        }),
+        Cmd::Run { case, out, resume, checkpoint_steps, checkpoint_seconds, sets, threads, no_vtu, quiet } => {
+            set_threads(threads).and_then(|_| run(RunArgs { case, out, resume, sets, checkpoint_steps, checkpoint_seconds, no_vtu, quiet }))
+        }
         Cmd::Bench { particles, threads, case, json } => bench(&particles, &threads, &case, json),
     };
     match res {

@@ -21,6 +21,36 @@ pub struct Case {
     /// The concentration equation (eqs. 21–23). Absent: C = 0 everywhere, not evolved.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub concentration: Option<ConcentrationSpec>,
+    /// When `sph run` writes checkpoints (optional; not part of the case's
+    /// identity: a run may resume under other checkpoint settings).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checkpoint: Option<CheckpointSpec>,
+}
+
+/// `[checkpoint]`: write a checkpoint into `OUT/checkpoints/` every `steps` steps
+/// and/or every `seconds` of wall time, whichever comes first; `--checkpoint-steps`
+/// and `--checkpoint-seconds` override these. No checkpoints unless one is set.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CheckpointSpec {
+    /// Steps between checkpoints [-] (≥ 1). Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steps: Option<u64>,
+    /// Wall time between checkpoints [s] (> 0). Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seconds: Option<f64>,
+    /// Checkpoints kept, the newest (1 ..= 100). Default 2.
+    #[serde(default = "d_keep")]
+    pub keep: usize,
+}
+
+/// Default number of checkpoints kept.
+pub const DEFAULT_CHECKPOINTS_KEPT: usize = 2;
+/// Most checkpoints a run may keep.
+pub const MAX_CHECKPOINTS_KEPT: usize = 100;
+
+fn d_keep() -> usize {
+    DEFAULT_CHECKPOINTS_KEPT
 }
 
 fn is_zero(v: &f64) -> bool {

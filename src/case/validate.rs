@@ -1,6 +1,6 @@
 //! Range checks on a parsed case, each naming the field and the expected form.
 
-use super::schema::{Case, FluidBlock, Shape};
+use super::schema::{Case, FluidBlock, Shape, MAX_CHECKPOINTS_KEPT};
 use crate::error::{Result, SphError};
 
 /// Most particles a case may ask for; refused before any allocation.
@@ -100,6 +100,17 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
     }
     if let Some(s) = n.still_water_depth {
         positive(s, file, "numerics.still_water_depth", "m")?;
+    }
+    if let Some(k) = &c.checkpoint {
+        if let Some(steps) = k.steps {
+            check(steps >= 1, file, "checkpoint.steps", || format!("{steps} must be at least 1 [steps]"))?;
+        }
+        if let Some(s) = k.seconds {
+            positive(s, file, "checkpoint.seconds", "s")?;
+        }
+        check((1..=MAX_CHECKPOINTS_KEPT).contains(&k.keep), file, "checkpoint.keep", || {
+            format!("{} must be in 1 ..= {MAX_CHECKPOINTS_KEPT}", k.keep)
+        })?;
     }
     positive(c.time.end, file, "time.end", "s")?;
     positive(c.time.output_interval, file, "time.output_interval", "s")?;

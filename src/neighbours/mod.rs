@@ -15,6 +15,19 @@ pub use cell_list::CellList;
 
 use crate::particles::Particles;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// What a neighbour list carries from one step to the next: the fluid positions
+/// at its last build (the list is a function of them and of the fixed wall
+/// particles) and the build count. Enough to rebuild the identical list.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NeighbourState {
+    /// Fluid positions x, z at the last build [m].
+    pub x_ref: Vec<f64>,
+    pub z_ref: Vec<f64>,
+    /// Builds so far.
+    pub builds: u64,
+}
 
 /// Per-fluid-particle neighbour lists.
 #[derive(Debug, Clone, Default)]
@@ -68,6 +81,24 @@ impl NeighbourList {
         self.z_ref.clear();
         self.z_ref.extend_from_slice(&p.z[..n]);
         self.builds += 1;
+    }
+
+    /// The state to save (see [`NeighbourState`]).
+    pub fn state(&self) -> NeighbourState {
+        NeighbourState { x_ref: self.x_ref.clone(), z_ref: self.z_ref.clone(), builds: self.builds }
+    }
+
+    /// Rebuild the list exactly as it was when `s` was taken: built at the saved
+    /// reference positions (with `p`'s wall particles), the build count restored.
+    /// `s` must hold `p.n_fluid` positions.
+    pub fn restore(&mut self, p: &Particles, s: &NeighbourState) {
+        let n = p.n_fluid;
+        assert!(s.x_ref.len() == n && s.z_ref.len() == n, "neighbour state for {} particles, have {n}", s.x_ref.len());
+        let mut at_ref = p.clone();
+        at_ref.x[..n].copy_from_slice(&s.x_ref);
+        at_ref.z[..n].copy_from_slice(&s.z_ref);
+        self.build(&at_ref);
+        self.builds = s.builds;
     }
 
     /// Rebuild only if some fluid particle moved more than skin/2 since the last build.

@@ -74,6 +74,33 @@ impl FrameWriter {
         Ok(Self { dir: dir.to_path_buf(), entries: Vec::new(), vtu: true })
     }
 
+    /// Continue a series whose first frames are `entries` ((time [s], `.vtu`
+    /// name) as [`FrameWriter::entries`] gave them): frame files numbered from
+    /// `entries.len()` on, left by an interrupted run, are deleted, as they will
+    /// be written again.
+    pub fn resume(dir: &Path, entries: Vec<(f64, String)>, vtu: bool) -> Result<Self> {
+        let w = Self { vtu, ..Self::new(dir)? };
+        let frames = dir.join("frames");
+        let rd = std::fs::read_dir(&frames).map_err(|e| SphError::io(&frames, e))?;
+        for e in rd.filter_map(|e| e.ok()) {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let index = name.strip_prefix("frame_").and_then(|r| r.split('.').next()).and_then(|k| k.parse::<usize>().ok());
+            if index.is_some_and(|k| k >= entries.len()) {
+                std::fs::remove_file(e.path()).map_err(|err| SphError::io(e.path(), err))?;
+            }
+        }
+        let w = Self { entries, ..w };
+        if w.vtu {
+            write_atomic(&dir.join("frames.pvd"), pvd_document(&w.entries).as_bytes())?;
+        }
+        Ok(w)
+    }
+
+    /// The frames written: (time [s], `.vtu` name or empty).
+    pub fn entries(&self) -> &[(f64, String)] {
+        &self.entries
+    }
+
     /// Number of frames written.
     pub fn count(&self) -> usize {
         self.entries.len()

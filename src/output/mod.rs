@@ -1,8 +1,10 @@
 //! Output files: particle frames (CSV with units, VTK `.vtu` plus a `.pvd` time
 //! series for ParaView) and the run summary `run.json`. Every file is written to a
-//! temporary name and renamed, so no reader ever sees a half-written file.
+//! temporary name and renamed, so no reader ever sees a half-written file;
+//! checkpoints (`checkpoint`) are also fsynced.
 
 pub mod atomic;
+pub mod checkpoint;
 pub mod frames;
 pub mod run_summary;
 pub mod vtu;

@@ -15,7 +15,7 @@ use super::Profile;
 use crate::error::{Result, SphError};
 use crate::output::RunSummary;
 use crate::report::meta::git_commit;
-use crate::run::{run_case, RunOptions};
+use crate::run::{run_case, CheckpointPolicy, RunOptions};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::Path;
@@ -134,9 +134,9 @@ fn measure(plan: &RunPlan, study: &Study, profile: Profile, rerun: bool) -> Resu
     }
     remove_stale(&plan.dir)?;
     let opts = RunOptions {
-        out: plan.dir.clone(),
-        progress: false,
         vtu: false,
+        checkpoint: CheckpointPolicy::from_case(&plan.case),
+        ..RunOptions::new(plan.dir.clone())
     };
     let summary = match run_case(&plan.case, &study.case_path.display().to_string(), &opts) {
         Ok(o) => o.summary,
