@@ -1,0 +1,217 @@
+//! Checkpoints and resume, through the `sph` binary: a run killed with SIGKILL
+//! partway and resumed ends bit for bit where an uninterrupted run ends (every
+//! frame file, the pvd collection and run.json but its timings), on 1 and 2
+//! threads and with the Adami walls and surface tension on; a damaged newest
+//! checkpoint is skipped; a checkpoint of another case or code version is
+//! refused; an output folder that becomes unwritable stops the run with exit
+//! code 1 naming the path and leaves the last checkpoint usable.
+//!
+//! The case: the still-water tank at Δx = 0.1 m (≈ 240 particles, ~11 000
+//! steps per simulated second), 1 s: about 2 s of wall time per run.
+
+mod common;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+use twophase_sph::output::checkpoint::{self, Checkpoint};
+use twophase_sph::output::RunSummary;
+use twophase_sph::resume::Saved;
+
+/// Overrides that make the test case.
+const TINY: [&str; 6] = ["--set", "numerics.dx=0.1", "--set", "time.end=1.0", "--set", "time.output_interval=0.1"];
+/// Steps between checkpoints (about 20 ms of wall time).
+const EVERY: &str = "150";
+/// Frame that must exist before the kill (so frames after a checkpoint are redone).
+const KILL_AFTER_FRAME: &str = "frames/frame_00003.csv";
+/// Longest wait for a run to reach the kill point.
+const WAIT: Duration = Duration::from_secs(60);
+
+fn sph(out_flag: &str, out: &Path, threads: usize, extra: &[&str]) -> Command {
+    let case = common::repo_path("verification/cases/still_water.toml");
+    let mut c = Command::new(env!("CARGO_BIN_EXE_sph"));
+    c.arg("run").arg(&case).arg(out_flag).arg(out).args(TINY).args(extra);
+    c.args(["--threads", &threads.to_string(), "--quiet", "--checkpoint-steps", EVERY]);
+    c
+}
+
+fn finish(mut c: Command) -> Output {
+    c.stdout(Stdio::null()).output().unwrap()
+}
+
+fn ok(o: &Output) {
+    assert!(o.status.success(), "sph failed: {}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// Start a run and SIGKILL it once it has a checkpoint and frame 3.
+fn start_and_kill(out: &Path, threads: usize, extra: &[&str]) {
+    let mut child: Child = sph("--out", out, threads, extra).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
+    let t0 = Instant::now();
+    loop {
+        let has_checkpoint = checkpoint::list(out).map(|l| !l.is_empty()).unwrap_or(false);
+        if has_checkpoint && out.join(KILL_AFTER_FRAME).is_file() {
+            break;
+        }
+        assert!(child.try_wait().unwrap().is_none(), "the run ended before it could be killed");
+        assert!(t0.elapsed() < WAIT, "no checkpoint after {WAIT:?}");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap(); // SIGKILL on Unix
+    child.wait().unwrap();
+    assert!(!out.join("run.json").exists(), "killed before the end");
+}
+
+/// Every output file but run.json, by name, plus run.json without its timings.
+fn outputs(out: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut v = Vec::new();
+    let mut names: Vec<PathBuf> = std::fs::read_dir(out.join("frames")).unwrap().map(|e| e.unwrap().path()).collect();
+    names.sort();
+    for p in names {
+        v.push((p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(&p).unwrap()));
+    }
+    v.push(("frames.pvd".into(), std::fs::read(out.join("frames.pvd")).unwrap()));
+    let mut s = RunSummary::read(out).unwrap();
+    (s.wall_s, s.particle_steps_per_s, s.threads) = (0.0, 0.0, 0);
+    v.push(("run.json (no timings)".into(), serde_json::to_vec_pretty(&s).unwrap()));
+    v
+}
+
+fn assert_same(a: &[(String, Vec<u8>)], b: &[(String, Vec<u8>)], what: &str) {
+    let names = |v: &[(String, Vec<u8>)]| v.iter().map(|f| f.0.clone()).collect::<Vec<_>>();
+    assert_eq!(names(a), names(b), "{what}: the same files");
+    for (x, y) in a.iter().zip(b) {
+        assert!(x.1 == y.1, "{what}: {} differs", x.0);
+    }
+}
+
+/// The outputs of an uninterrupted run in `root/reference`.
+fn reference(root: &Path, threads: usize, extra: &[&str]) -> Vec<(String, Vec<u8>)> {
+    let reference = root.join("reference");
+    ok(&finish(sph("--out", &reference, threads, extra)));
+    assert!(!reference.join(checkpoint::DIR_NAME).exists(), "a finished run deletes its checkpoints");
+    outputs(&reference)
+}
+
+/// Uninterrupted run vs killed-and-resumed run.
+fn kill_and_resume(name: &str, threads: usize, extra: &[&str]) {
+    let root = common::temp_dir(name);
+    let expected = reference(&root, threads, extra);
+    let killed = root.join("killed");
+    start_and_kill(&killed, threads, extra);
+    ok(&finish(sph("--resume", &killed, threads, extra)));
+    let got = outputs(&killed);
+    assert_same(&expected, &got, &format!("{name}: resumed after SIGKILL"));
+    let s = RunSummary::read(&killed).unwrap();
+    assert_eq!((s.status.as_str(), s.frames), ("ok", 11));
+}
+
+#[test]
+fn killed_run_resumes_bit_identically_on_1_thread() {
+    kill_and_resume("ckpt_kill_1", 1, &[]);
+}
+
+#[test]
+fn killed_run_resumes_bit_identically_on_2_threads() {
+    kill_and_resume("ckpt_kill_2", 2, &[]);
+}
+
+#[test]
+fn killed_run_resumes_bit_identically_with_adami_walls_and_surface_tension() {
+    kill_and_resume(
+        "ckpt_kill_adami",
+        2,
+        &["--set", "numerics.wall_model=adami", "--set", "numerics.sigma=0.072", "--set", "numerics.curvature_correction=true"],
+    );
+}
+
+#[test]
+fn damaged_newest_checkpoint_is_skipped_and_incompatible_ones_are_refused() {
+    let root = common::temp_dir("ckpt_refuse");
+    let expected = reference(&root, 1, &[]);
+    let out = root.join("again");
+    start_and_kill(&out, 1, &[]);
+    // the kill leaves ≥ 1 checkpoint; make sure there are two to choose from
+    let mut list = checkpoint::list(&out).unwrap();
+    if list.len() < 2 {
+        let (step, path) = list[0].clone();
+        std::fs::copy(&path, checkpoint::path_for(&out, step + 1)).unwrap();
+        list = checkpoint::list(&out).unwrap();
+    }
+    // another case: refused, naming the field, exit 2, nothing touched
+    let o = finish(sph("--resume", &out, 1, &["--set", "numerics.cfl=0.1"]));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("another case") && err.contains("numerics.cfl") && err.contains("0.1"), "{err}");
+    // another code version: refused
+    let (_, newest) = list.last().unwrap().clone();
+    let original = std::fs::read(&newest).unwrap();
+    let mut c: Checkpoint<serde_json::Value> = checkpoint::decode(&original).unwrap();
+    c.code_version = "0.0.0-other".into();
+    std::fs::write(&newest, checkpoint::encode(&c).unwrap()).unwrap();
+    let o = finish(sph("--resume", &out, 1, &[]));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("code_version") && err.contains("0.0.0-other"), "{err}");
+    // a truncated newest checkpoint (as a crash mid-write without the rename
+    // would leave, were it not for the rename): skipped for the older one
+    std::fs::write(&newest, &original[..original.len() / 2]).unwrap();
+    let o = finish(sph("--resume", &out, 1, &[]));
+    ok(&o);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("skipping damaged checkpoint"));
+    assert_same(&expected, &outputs(&out), "resumed from the older checkpoint");
+    // no checkpoint at all
+    let o = finish(sph("--resume", &root.join("empty"), 1, &[]));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("no checkpoint to resume from"), "{err}");
+}
+
+fn is_root() -> bool {
+    Command::new("id").arg("-u").output().map(|o| String::from_utf8_lossy(&o.stdout).trim() == "0").unwrap_or(false)
+}
+
+#[test]
+fn unwritable_output_stops_the_run_and_leaves_the_last_checkpoint_usable() {
+    let root = common::temp_dir("ckpt_unwritable");
+    let expected = reference(&root, 1, &[]);
+    let out = root.join("run");
+    let child = sph("--out", &out, 1, &[]).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
+    let t0 = Instant::now();
+    while !(out.join(KILL_AFTER_FRAME).is_file() && !checkpoint::list(&out).unwrap().is_empty()) {
+        assert!(t0.elapsed() < WAIT, "no checkpoint");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    // the frames folder becomes unwritable: read-only, or (as root, where
+    // permissions do not bite) a regular file in its place
+    let frames = out.join("frames");
+    let moved = out.join("frames_moved");
+    let root_user = is_root();
+    if root_user {
+        std::fs::rename(&frames, &moved).unwrap();
+        std::fs::write(&frames, b"not a folder").unwrap();
+    } else {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&frames, std::fs::Permissions::from_mode(0o555)).unwrap();
+    }
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains(&frames.display().to_string()) && err.contains("frame_"), "names the path: {err}");
+    let (found, skipped) = checkpoint::newest_valid::<Saved>(&out).unwrap();
+    assert!(found.is_some() && skipped.is_empty(), "the last checkpoint is intact");
+    if root_user {
+        std::fs::remove_file(&frames).unwrap();
+        std::fs::rename(&moved, &frames).unwrap();
+    } else {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&frames, std::fs::Permissions::from_mode(0o755)).unwrap();
+    }
+    ok(&finish(sph("--resume", &out, 1, &[])));
+    assert_same(&expected, &outputs(&out), "resumed after the write failure");
+    // an output folder that cannot be created: exit 1, naming it
+    let blocked = root.join("file");
+    std::fs::write(&blocked, b"x").unwrap();
+    let o = finish(sph("--out", &blocked.join("sub"), 1, &[]));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains(&blocked.join("sub").display().to_string()), "{err}");
+}
