@@ -3,8 +3,18 @@
 use super::schema::{Case, FluidBlock, Shape, MAX_CHECKPOINTS_KEPT};
 use crate::error::{Result, SphError};
 
-/// Most particles a case may ask for; refused before any allocation.
+/// Most particles (fluid plus wall, estimated from the block areas / Δx², the
+/// wall lengths / spacing and, for the Adami model, its layers) a case may ask
+/// for; refused before any allocation. About 350 bytes each: 50 million need
+/// some 18 GB.
 pub const MAX_PARTICLES: f64 = 50.0e6;
+/// Range of h/Δx accepted (the kernel support 2h spans 1–10 Δx).
+pub const H_FACTOR_RANGE: (f64, f64) = (0.5, 5.0);
+/// Most `[[fluid]]` blocks (the set-up tests each particle against the earlier
+/// blocks: its cost grows with particles × blocks).
+pub const MAX_FLUID_BLOCKS: usize = 256;
+/// Most output frames a case may ask for (time.end / time.output_interval).
+pub const MAX_FRAMES: f64 = 1.0e6;
 
 fn check(ok: bool, file: &str, field: &str, msg: impl FnOnce() -> String) -> Result<()> {
     if ok {
@@ -80,7 +90,10 @@ pub fn block_bbox(b: &FluidBlock) -> (f64, f64, f64, f64) {
 pub fn validate(c: &Case, file: &str) -> Result<()> {
     let n = &c.numerics;
     positive(n.dx, file, "numerics.dx", "m")?;
-    positive(n.h_factor, file, "numerics.h_factor", "-")?;
+    let (h_lo, h_hi) = H_FACTOR_RANGE;
+    check(n.h_factor.is_finite() && (h_lo..=h_hi).contains(&n.h_factor), file, "numerics.h_factor", || {
+        format!("{} must be in [{h_lo}, {h_hi}] (h/Δx)", n.h_factor)
+    })?;
     check(n.cfl.is_finite() && n.cfl > 0.0 && n.cfl <= 1.0, file, "numerics.cfl", || format!("{} must be in (0, 1]", n.cfl))?;
     non_negative(n.chi, file, "numerics.chi", "-")?;
     non_negative(n.gravity, file, "numerics.gravity", "m/s^2")?;
@@ -114,6 +127,10 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
     }
     positive(c.time.end, file, "time.end", "s")?;
     positive(c.time.output_interval, file, "time.output_interval", "s")?;
+    let frames = c.time.end / c.time.output_interval;
+    check(frames <= MAX_FRAMES, file, "time.output_interval", || {
+        format!("{} s would make {frames:.3e} frames up to time.end = {} s, more than the {MAX_FRAMES:.0e} allowed", c.time.output_interval, c.time.end)
+    })?;
     let d = &c.domain;
     for (v, f) in [(d.x_min, "domain.x_min"), (d.x_max, "domain.x_max"), (d.z_min, "domain.z_min"), (d.z_max, "domain.z_max")] {
         finite(v, file, f, "m")?;
@@ -137,6 +154,7 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
         format!("{} must be below phases.water.rho0 = {} (the liquid is the denser phase)", c.phases.air.rho0, c.phases.water.rho0)
     })?;
     check(!c.fluid.is_empty(), file, "fluid", || "at least one [[fluid]] block is required".into())?;
+    check(c.fluid.len() <= MAX_FLUID_BLOCKS, file, "fluid", || format!("{} blocks, more than the {MAX_FLUID_BLOCKS} allowed", c.fluid.len()))?;
     let mut area = 0.0;
     for (k, b) in c.fluid.iter().enumerate() {
         let f = |x: &str| format!("fluid[{k}].{x}");
@@ -178,9 +196,9 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
             format!("block [{x0}, {x1}] × [{z0}, {z1}] m lies outside the domain [{}, {}] × [{}, {}] m", d.x_min, d.x_max, d.z_min, d.z_max)
         })?;
     }
-    let estimate = area / (n.dx * n.dx);
-    check(estimate <= MAX_PARTICLES, file, "numerics.dx", || {
-        format!("{} m would make about {estimate:.3e} fluid particles, more than the {MAX_PARTICLES:.0e} allowed", n.dx)
+    let fluid_estimate = area / (n.dx * n.dx);
+    check(fluid_estimate <= MAX_PARTICLES, file, "numerics.dx", || {
+        format!("{} m would make about {fluid_estimate:.3e} fluid particles, more than the {MAX_PARTICLES:.0e} allowed", n.dx)
     })?;
     let (mut wx0, mut wx1, mut wz0, mut wz1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     let mut wall_len = 0.0;
@@ -206,9 +224,17 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
             }
         }
     }
-    let spacing = n.wall_spacing.unwrap_or(n.dx);
-    check(wall_len / spacing <= MAX_PARTICLES, file, "numerics.wall_spacing", || {
-        format!("{spacing} m would make about {:.3e} wall particles, more than allowed", wall_len / spacing)
+    let (spacing, layers, field) = match n.wall_model {
+        crate::params::WallModel::Repulsive => (n.wall_spacing.unwrap_or(n.dx), 1.0, "numerics.wall_spacing"),
+        crate::params::WallModel::Adami => {
+            (n.dx, crate::physics::generalized_wall::dummy_layers(n.h_factor * n.dx, n.dx) as f64, "numerics.dx")
+        }
+    };
+    let wall_estimate = layers * (wall_len / spacing + c.wall.len() as f64);
+    check(fluid_estimate + wall_estimate <= MAX_PARTICLES, file, field, || {
+        format!(
+            "{spacing} m would make about {wall_estimate:.3e} wall particles, with {fluid_estimate:.3e} fluid ones more than the {MAX_PARTICLES:.0e} allowed"
+        )
     })?;
     if !c.wall.is_empty() {
         let tol = 1e-9 * (wx1 - wx0).abs().max(wz1 - wz0).max(1.0);

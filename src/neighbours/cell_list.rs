@@ -1,5 +1,37 @@
 //! Cell-linked list: particles binned into square cells of side ≥ the search
 //! radius by a stable counting sort; a query scans the 3×3 block of cells.
+//!
+//! The grid never has more than [`CELLS_PER_POINT`]·n + [`MIN_CELLS`] cells:
+//! when the points spread wider (a particle flung far away in the step before
+//! the run stops it, non-finite positions), the cells beyond the last row or
+//! column merge into it. Queries stay exact (cell coordinates are clamped
+//! monotonically, so points within one cell size stay within one cell of each
+//! other); only their cost grows.
+
+/// Cells allowed per point, and in any case, before far cells merge.
+pub const CELLS_PER_POINT: usize = 4;
+pub const MIN_CELLS: usize = 1024;
+
+/// Cells along one axis to cover `span` with cells of side `size`: at least 1,
+/// and +∞ for a non-finite span.
+fn axis_cells(span: f64, size: f64) -> f64 {
+    let c = (span / size).floor() + 1.0;
+    if c.is_nan() || c < 1.0 {
+        1.0
+    } else {
+        c
+    }
+}
+
+/// Grid dimensions (nx, nz) for the wanted ones within `max_cells` cells.
+fn grid(want_x: f64, want_z: f64, max_cells: f64) -> (usize, usize) {
+    if want_x * want_z <= max_cells {
+        return (want_x as usize, want_z as usize);
+    }
+    let nz = want_z.min(max_cells.sqrt().max(max_cells / want_x)).floor().max(1.0);
+    let nx = (max_cells / nz).floor().min(want_x).max(1.0);
+    (nx as usize, nz as usize)
+}
 
 /// Cell-linked list over a set of points.
 #[derive(Debug, Clone, Default)]
@@ -28,14 +60,15 @@ impl CellList {
             zmin = zmin.min(z[i]);
             zmax = zmax.max(z[i]);
         }
-        if n == 0 {
+        if !(xmin <= xmax && zmin <= zmax) {
+            // no point, or none with finite coordinates
             (xmin, xmax, zmin, zmax) = (0.0, 0.0, 0.0, 0.0);
         }
         self.x0 = xmin;
         self.z0 = zmin;
         self.size = size;
-        self.nx = ((xmax - xmin) / size).floor() as usize + 1;
-        self.nz = ((zmax - zmin) / size).floor() as usize + 1;
+        let max_cells = (CELLS_PER_POINT * n + MIN_CELLS) as f64;
+        (self.nx, self.nz) = grid(axis_cells(xmax - xmin, size), axis_cells(zmax - zmin, size), max_cells);
         let ncell = self.nx * self.nz;
         self.start.clear();
         self.start.resize(ncell + 1, 0);
@@ -92,5 +125,42 @@ impl CellList {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Neighbours of every point by the cell list and by brute force.
+    fn agree(x: &[f64], z: &[f64], r: f64) {
+        let mut c = CellList::default();
+        c.build(x, z, r);
+        assert!(c.nx * c.nz <= CELLS_PER_POINT * x.len() + MIN_CELLS);
+        for i in 0..x.len() {
+            let mut got = Vec::new();
+            c.neighbours_of(x[i], z[i], x, z, r * r, |j| got.push(j));
+            got.sort_unstable();
+            let want: Vec<u32> = (0..x.len() as u32)
+                .filter(|&j| (x[i] - x[j as usize]).powi(2) + (z[i] - z[j as usize]).powi(2) < r * r)
+                .collect();
+            assert_eq!(got, want, "point {i}");
+        }
+    }
+
+    #[test]
+    fn far_and_non_finite_points_merge_cells_but_queries_stay_exact() {
+        let (mut x, mut z): (Vec<f64>, Vec<f64>) = (0..400).map(|k| ((k % 20) as f64 * 0.05, (k / 20) as f64 * 0.05)).unzip();
+        agree(&x, &z, 0.12);
+        x.push(1.0e9);
+        z.push(-3.0e9);
+        x.push(1.0e9 + 0.01);
+        z.push(-3.0e9);
+        agree(&x, &z, 0.12);
+        x.push(f64::INFINITY);
+        z.push(f64::NAN);
+        let mut c = CellList::default();
+        c.build(&x, &z, 0.12);
+        assert!(c.nx * c.nz <= CELLS_PER_POINT * x.len() + MIN_CELLS);
     }
 }
