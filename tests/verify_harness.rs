@@ -5,12 +5,16 @@
 
 mod common;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
 use twophase_sph::verify::app::{merge, run, Options};
 use twophase_sph::verify::Profile;
 
 fn tiny(bound: &str) -> String {
-    let case = common::repo_path("verification/cases/still_water.toml");
+    tiny_for(&common::repo_path("verification/cases/still_water.toml"), bound)
+}
+
+fn tiny_for(case: &Path, bound: &str) -> String {
     format!(
         r#"
 [study]
@@ -203,6 +207,56 @@ fn a_run_killed_halfway_is_run_again() {
     let again = run(&o).unwrap();
     assert_eq!((again.ran, again.reused), (1, 3));
     assert!(dir.join("run.json").is_file());
+}
+
+/// A sweep killed (SIGKILL) while a run is partway, with one run finished and a
+/// checkpoint of the next written, resumes: the finished run is reused, the
+/// interrupted one continues from its checkpoint, and the report is byte for
+/// byte an uninterrupted sweep's.
+#[test]
+fn a_sweep_killed_midway_resumes_to_the_same_report() {
+    let root = common::temp_dir("verify_harness_killed");
+    let case = root.join("still_water_checkpointed.toml");
+    let text = std::fs::read_to_string(common::repo_path("verification/cases/still_water.toml")).unwrap();
+    std::fs::write(&case, format!("{text}\n[checkpoint]\nsteps = 100\n")).unwrap();
+    std::fs::create_dir_all(root.join("studies")).unwrap();
+    std::fs::write(root.join("studies/tiny.toml"), tiny_for(&case, "")).unwrap();
+    let whole = run(&options(&root, "whole")).unwrap();
+    assert_eq!(whole.ran, 4);
+    let expected = deterministic_files(&root.join("whole"));
+
+    let out = root.join("killed");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_verify"))
+        .args(["--profile", "quick", "--threads", "1", "--jobs", "1", "--quiet", "--studies"])
+        .arg(root.join("studies"))
+        .arg("--reference")
+        .arg(common::repo_path("reference_data"))
+        .arg("--out")
+        .arg(&out)
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let runs = out.join("tiny/runs/quick");
+    let t0 = Instant::now();
+    let interrupted = loop {
+        let dirs: Vec<PathBuf> = std::fs::read_dir(&runs).map(|rd| rd.map(|e| e.unwrap().path()).collect()).unwrap_or_default();
+        let finished = dirs.iter().filter(|d| d.join("result.json").is_file()).count();
+        let partway = dirs.iter().find(|d| !d.join("result.json").exists() && d.join("checkpoints").read_dir().is_ok_and(|mut r| r.next().is_some()));
+        if let (true, Some(d)) = (finished >= 1, partway) {
+            break d.clone();
+        }
+        assert!(child.try_wait().unwrap().is_none(), "the sweep ended before it could be killed");
+        assert!(t0.elapsed() < Duration::from_secs(60), "no run reached a checkpoint");
+        std::thread::sleep(Duration::from_millis(2));
+    };
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(!interrupted.join("run.json").exists(), "killed partway");
+    let again = run(&options(&root, "killed")).unwrap();
+    assert_eq!(again.ran + again.reused, 4);
+    assert!(again.reused >= 1 && again.ran >= 1, "finished runs reused, the rest run: {} ran, {} reused", again.ran, again.reused);
+    assert!(interrupted.join("run.json").is_file() && !interrupted.join("checkpoints").exists());
+    assert_same(&expected, &deterministic_files(&out), "a sweep killed midway and resumed");
 }
 
 fn verify(args: &[&str], root: &Path) -> (Option<i32>, String) {

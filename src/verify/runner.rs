@@ -6,6 +6,13 @@
 //! runs go in parallel, each in its own rayon pool of `threads / jobs` threads (so
 //! the total stays at `threads`; results do not depend on the thread count), with
 //! one overall progress bar (hidden when stderr is not a terminal).
+//!
+//! A run writes checkpoints (every [`DEFAULT_CHECKPOINT_SECONDS`] of wall time
+//! unless its case's `[checkpoint]` table says otherwise), and a run folder left
+//! with a checkpoint by a killed sweep continues from it rather than from the
+//! start (bit-identically: the report is the same as an uninterrupted sweep's).
+//! A checkpoint that does not fit (another case or code version) is dropped and
+//! the run starts afresh.
 
 use super::analysis::AnalysisKind;
 use super::plan::RunPlan;
@@ -13,7 +20,7 @@ use super::result::{RunResult, RESULT_FILE};
 use super::study::Study;
 use super::Profile;
 use crate::error::{Result, SphError};
-use crate::output::RunSummary;
+use crate::output::{checkpoint, RunSummary};
 use crate::report::meta::git_commit;
 use crate::run::{run_case, CheckpointPolicy, RunOptions};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -22,6 +29,9 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
+
+/// Wall time between a run's checkpoints [s] when its case sets none.
+pub const DEFAULT_CHECKPOINT_SECONDS: f64 = 600.0;
 
 /// The code of a reused run whose earlier result did not record it.
 pub const UNKNOWN_CODE: &str = "unknown (reused run)";
@@ -132,18 +142,35 @@ fn measure(plan: &RunPlan, study: &Study, profile: Profile, rerun: bool) -> Resu
             }
         }
     }
-    remove_stale(&plan.dir)?;
+    let mut checkpoints = CheckpointPolicy::from_case(&plan.case);
+    if !checkpoints.enabled() {
+        checkpoints.every_seconds = Some(DEFAULT_CHECKPOINT_SECONDS);
+    }
     let opts = RunOptions {
         vtu: false,
-        checkpoint: CheckpointPolicy::from_case(&plan.case),
+        checkpoint: checkpoints,
         ..RunOptions::new(plan.dir.clone())
     };
-    let summary = match run_case(&plan.case, &study.case_path.display().to_string(), &opts) {
-        Ok(o) => o.summary,
-        Err(SphError::Blowup { .. }) => RunSummary::read(&plan.dir)?,
-        Err(e) => return Err(e),
-    };
-    make(summary, Fate::Ran)
+    let file = study.case_path.display().to_string();
+    if !rerun && !checkpoint::list(&plan.dir)?.is_empty() {
+        let resumed = RunOptions { resume: true, ..opts.clone() };
+        match finish(run_case(&plan.case, &file, &resumed), &plan.dir) {
+            Err(SphError::Input { .. }) => {} // no checkpoint that fits: start afresh
+            r => return make(r?, Fate::Ran),
+        }
+    }
+    remove_stale(&plan.dir)?;
+    make(finish(run_case(&plan.case, &file, &opts), &plan.dir)?, Fate::Ran)
+}
+
+/// The summary of a run that finished or stopped (a stopped run's `run.json`
+/// records why); other errors pass through.
+fn finish(r: Result<crate::run::RunOutcome>, dir: &Path) -> Result<RunSummary> {
+    match r {
+        Ok(o) => Ok(o.summary),
+        Err(SphError::Blowup { .. }) => RunSummary::read(dir),
+        Err(e) => Err(e),
+    }
 }
 
 fn bar(n: usize, show: bool) -> ProgressBar {
