@@ -299,10 +299,10 @@ impl<'a> Session<'a> {
 /// Run a validated case; `file` names it in errors.
 pub fn run_case(case: &Case, file: &str, opts: &RunOptions) -> Result<RunOutcome> {
     let setup = build(case, file)?;
-    std::fs::create_dir_all(&opts.out).map_err(|e| SphError::io(&opts.out, e))?;
     let mut s = if opts.resume {
         Session::resumed(case, opts, setup.params, &setup.particles)?
     } else {
+        std::fs::create_dir_all(&opts.out).map_err(|e| SphError::io(&opts.out, e))?;
         Session::fresh(case, opts, setup.params, setup.particles)?
     };
     let failure = s.step_to_end()?;

@@ -1,7 +1,8 @@
 //! Checkpoints and resume, through the `sph` binary: a run killed with SIGKILL
 //! partway and resumed ends bit for bit where an uninterrupted run ends (every
 //! frame file, the pvd collection and run.json but its timings), on 1 and 2
-//! threads and with the Adami walls and surface tension on; a damaged newest
+//! threads, with checkpoints by step count and by wall time, and with the
+//! Adami walls and surface tension on; a damaged newest
 //! checkpoint is skipped; a checkpoint of another case or code version is
 //! refused; an output folder that becomes unwritable stops the run with exit
 //! code 1 naming the path and leaves the last checkpoint usable.
@@ -30,7 +31,10 @@ fn sph(out_flag: &str, out: &Path, threads: usize, extra: &[&str]) -> Command {
     let case = common::repo_path("verification/cases/still_water.toml");
     let mut c = Command::new(env!("CARGO_BIN_EXE_sph"));
     c.arg("run").arg(&case).arg(out_flag).arg(out).args(TINY).args(extra);
-    c.args(["--threads", &threads.to_string(), "--quiet", "--checkpoint-steps", EVERY]);
+    c.args(["--threads", &threads.to_string(), "--quiet"]);
+    if !extra.contains(&"--checkpoint-seconds") {
+        c.args(["--checkpoint-steps", EVERY]);
+    }
     c
 }
 
@@ -124,6 +128,11 @@ fn killed_run_resumes_bit_identically_with_adami_walls_and_surface_tension() {
 }
 
 #[test]
+fn killed_run_resumes_bit_identically_with_checkpoints_by_wall_time() {
+    kill_and_resume("ckpt_kill_seconds", 1, &["--checkpoint-seconds", "0.05"]);
+}
+
+#[test]
 fn damaged_newest_checkpoint_is_skipped_and_incompatible_ones_are_refused() {
     let root = common::temp_dir("ckpt_refuse");
     let expected = reference(&root, 1, &[]);
@@ -158,11 +167,12 @@ fn damaged_newest_checkpoint_is_skipped_and_incompatible_ones_are_refused() {
     ok(&o);
     assert!(String::from_utf8_lossy(&o.stderr).contains("skipping damaged checkpoint"));
     assert_same(&expected, &outputs(&out), "resumed from the older checkpoint");
-    // no checkpoint at all
+    // no checkpoint at all: refused, and no folder is created
     let o = finish(sph("--resume", &root.join("empty"), 1, &[]));
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("no checkpoint to resume from"), "{err}");
+    assert!(!root.join("empty").exists());
 }
 
 fn is_root() -> bool {
