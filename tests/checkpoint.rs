@@ -8,7 +8,7 @@
 //! code 1 naming the path and leaves the last checkpoint usable.
 //!
 //! The case: the still-water tank at Δx = 0.1 m (≈ 240 particles, ~11 000
-//! steps per simulated second), 1 s: about 2 s of wall time per run.
+//! steps per simulated second), 0.6 s: about 1 s of wall time per run.
 
 mod common;
 use std::path::{Path, PathBuf};
@@ -19,7 +19,7 @@ use twophase_sph::output::RunSummary;
 use twophase_sph::resume::Saved;
 
 /// Overrides that make the test case.
-const TINY: [&str; 6] = ["--set", "numerics.dx=0.1", "--set", "time.end=1.0", "--set", "time.output_interval=0.1"];
+const TINY: [&str; 6] = ["--set", "numerics.dx=0.1", "--set", "time.end=0.6", "--set", "time.output_interval=0.1"];
 /// Steps between checkpoints (about 20 ms of wall time).
 const EVERY: &str = "150";
 /// Frame that must exist before the kill (so frames after a checkpoint are redone).
@@ -105,7 +105,7 @@ fn kill_and_resume(name: &str, threads: usize, extra: &[&str]) {
     let got = outputs(&killed);
     assert_same(&expected, &got, &format!("{name}: resumed after SIGKILL"));
     let s = RunSummary::read(&killed).unwrap();
-    assert_eq!((s.status.as_str(), s.frames), ("ok", 11));
+    assert_eq!((s.status.as_str(), s.frames), ("ok", 7));
 }
 
 #[test]
