@@ -190,7 +190,6 @@ impl<'a> Session<'a> {
         Ok(Self::assemble(case, opts, params, saved.particles, integ, frames, saved.run))
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn assemble(case: &'a Case, opts: &'a RunOptions, params: SolverParams, p: Particles, integ: Integrator, frames: FrameWriter, state: LoopState) -> Self {
         let now = Instant::now();
         let step = integ.step;
@@ -276,7 +275,7 @@ impl<'a> Session<'a> {
         RunSummary {
             case: self.case.case.name.clone(),
             params: serde_json::to_value(self.case).unwrap_or(serde_json::Value::Null),
-            solver: self.params.clone(),
+            solver: self.params,
             particles: per_phase(|ph| p.count(ph), &Phase::ALL),
             steps: integ.step,
             t_end: integ.t,

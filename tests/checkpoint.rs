@@ -186,7 +186,7 @@ fn unwritable_output_stops_the_run_and_leaves_the_last_checkpoint_usable() {
     let out = root.join("run");
     let child = sph("--out", &out, 1, &[]).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
     let t0 = Instant::now();
-    while !(out.join(KILL_AFTER_FRAME).is_file() && !checkpoint::list(&out).unwrap().is_empty()) {
+    while !out.join(KILL_AFTER_FRAME).is_file() || checkpoint::list(&out).unwrap().is_empty() {
         assert!(t0.elapsed() < WAIT, "no checkpoint");
         std::thread::sleep(Duration::from_millis(5));
     }
