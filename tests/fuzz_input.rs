@@ -303,6 +303,28 @@ fn study_files_never_panic() {
 }
 
 #[test]
+fn absurd_sweeps_are_refused_before_planning() {
+    let text = std::fs::read_to_string(common::repo_path("verification/studies/still_water.toml")).unwrap();
+    let values: Vec<String> = (1..=200).map(|k| format!("{:?}", k as f64 * 1e-3)).collect();
+    let axes: Vec<String> = ["numerics.dx", "numerics.cfl", "numerics.chi"]
+        .iter()
+        .map(|k| format!("{{ key = \"{k}\", values = [{}] }}", values.join(", ")))
+        .collect();
+    let mut lines: Vec<String> = Vec::new();
+    let mut in_quick = false;
+    for l in text.lines() {
+        in_quick = if l.starts_with('[') { l.trim() == "[profile.quick]" } else { in_quick };
+        if in_quick && l.starts_with("sweep") {
+            lines.push(format!("sweep = [{}]", axes.join(", ")));
+        } else {
+            lines.push(l.to_string());
+        }
+    }
+    let e = parse_study(&lines.join("\n"), "study.toml").unwrap_err().to_string();
+    assert!(e.contains("profile.quick.sweep") && e.contains("runs"), "{e}");
+}
+
+#[test]
 fn paths_that_do_not_exist_or_are_not_files() {
     use twophase_sph::case::load_case;
     use twophase_sph::verify::study::load_study;

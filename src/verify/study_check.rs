@@ -91,14 +91,24 @@ pub fn axis_id(a: &Axis) -> &str {
     a.key.as_deref().or(a.name.as_deref()).unwrap_or("")
 }
 
+/// Most runs one profile of a study may make (the product of its axes' lengths);
+/// checked before any run is planned.
+pub const MAX_RUNS_PER_PROFILE: usize = 10_000;
+
 fn check_profiles(spec: &StudyFile, file: &str) -> Result<()> {
     for (pname, p) in PROFILES.iter().zip([&spec.profile.quick, &spec.profile.standard, &spec.profile.paper]) {
         let field = format!("profile.{pname}");
         check_sets(&p.set, file, &format!("{field}.set"))?;
+        let mut runs = 1usize;
         for (k, a) in p.sweep.iter().enumerate() {
             check_axis(a, file, &format!("{field}.sweep[{k}]"))?;
             if p.sweep[..k].iter().any(|o| axis_id(o) == axis_id(a)) {
                 return Err(err(file, format!("{field}.sweep[{k}]"), format!("axis `{}` appears twice", axis_id(a))));
+            }
+            let points = a.values.as_ref().map(Vec::len).or(a.variants.as_ref().map(Vec::len)).unwrap_or(0);
+            runs = runs.saturating_mul(points.max(1));
+            if runs > MAX_RUNS_PER_PROFILE {
+                return Err(err(file, format!("{field}.sweep"), format!("more than {MAX_RUNS_PER_PROFILE} runs (the product of the axes' lengths)")));
             }
         }
     }
