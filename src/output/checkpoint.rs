@@ -46,8 +46,8 @@ const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
 
 /// The code that writes and may resume a checkpoint: the crate version, plus
-/// `+HASH` when the build environment set `SPH_GIT_HASH` (e.g.
-/// `SPH_GIT_HASH=$(git rev-parse --short HEAD) cargo build --release`).
+/// `+COMMIT` when built from a git checkout (`build.rs`; an `SPH_GIT_HASH` in
+/// the build environment overrides it).
 pub fn code_version() -> String {
     match option_env!("SPH_GIT_HASH") {
         Some(h) if !h.is_empty() => format!("{}+{h}", env!("CARGO_PKG_VERSION")),
