@@ -2,7 +2,7 @@
 //! partway and resumed ends bit for bit where an uninterrupted run ends (every
 //! frame file, the pvd collection and run.json but its timings), on 1 and 2
 //! threads, with checkpoints by step count and by wall time, and with the
-//! Adami walls and surface tension on; a damaged newest
+//! Adami walls and surface tension on, and with a diffusing solute; a damaged newest
 //! checkpoint is skipped; a checkpoint of another case or code version is
 //! refused; an output folder that becomes unwritable stops the run with exit
 //! code 1 naming the path and leaves the last checkpoint usable.
@@ -27,10 +27,22 @@ const KILL_AFTER_FRAME: &str = "frames/frame_00003.csv";
 /// Longest wait for a run to reach the kill point.
 const WAIT: Duration = Duration::from_secs(60);
 
-fn sph(out_flag: &str, out: &Path, threads: usize, extra: &[&str]) -> Command {
-    let case = common::repo_path("verification/cases/still_water.toml");
+fn still_water() -> PathBuf {
+    common::repo_path("verification/cases/still_water.toml")
+}
+
+/// The still water with a solute: a Gaussian C in the water, diffusing.
+fn still_water_with_solute(root: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(still_water()).unwrap().replace("nu = ", "diffusivity = 1.0e-3\nnu = ");
+    let path = root.join("still_water_solute.toml");
+    let solute = "[concentration]\n[concentration.initial]\ncx = 0.5\ncz = 0.3\nwidth = 0.2\n";
+    std::fs::write(&path, format!("{text}\n{solute}")).unwrap();
+    path
+}
+
+fn sph(case: &Path, out_flag: &str, out: &Path, threads: usize, extra: &[&str]) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_sph"));
-    c.arg("run").arg(&case).arg(out_flag).arg(out).args(TINY).args(extra);
+    c.arg("run").arg(case).arg(out_flag).arg(out).args(TINY).args(extra);
     c.args(["--threads", &threads.to_string(), "--quiet"]);
     if !extra.contains(&"--checkpoint-seconds") {
         c.args(["--checkpoint-steps", EVERY]);
@@ -47,8 +59,8 @@ fn ok(o: &Output) {
 }
 
 /// Start a run and SIGKILL it once it has a checkpoint and frame 3.
-fn start_and_kill(out: &Path, threads: usize, extra: &[&str]) {
-    let mut child: Child = sph("--out", out, threads, extra).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
+fn start_and_kill(case: &Path, out: &Path, threads: usize, extra: &[&str]) {
+    let mut child: Child = sph(case, "--out", out, threads, extra).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
     let t0 = Instant::now();
     loop {
         let has_checkpoint = checkpoint::list(out).map(|l| !l.is_empty()).unwrap_or(false);
@@ -88,9 +100,9 @@ fn assert_same(a: &[(String, Vec<u8>)], b: &[(String, Vec<u8>)], what: &str) {
 }
 
 /// The outputs of an uninterrupted run in `root/reference`.
-fn reference(root: &Path, threads: usize, extra: &[&str]) -> Vec<(String, Vec<u8>)> {
+fn reference(case: &Path, root: &Path, threads: usize, extra: &[&str]) -> Vec<(String, Vec<u8>)> {
     let reference = root.join("reference");
-    ok(&finish(sph("--out", &reference, threads, extra)));
+    ok(&finish(sph(case, "--out", &reference, threads, extra)));
     assert!(!reference.join(checkpoint::DIR_NAME).exists(), "a finished run deletes its checkpoints");
     outputs(&reference)
 }
@@ -98,10 +110,15 @@ fn reference(root: &Path, threads: usize, extra: &[&str]) -> Vec<(String, Vec<u8
 /// Uninterrupted run vs killed-and-resumed run.
 fn kill_and_resume(name: &str, threads: usize, extra: &[&str]) {
     let root = common::temp_dir(name);
-    let expected = reference(&root, threads, extra);
+    kill_and_resume_case(&still_water(), &root, threads, extra);
+}
+
+fn kill_and_resume_case(case: &Path, root: &Path, threads: usize, extra: &[&str]) {
+    let name = root.display().to_string();
+    let expected = reference(case, root, threads, extra);
     let killed = root.join("killed");
-    start_and_kill(&killed, threads, extra);
-    ok(&finish(sph("--resume", &killed, threads, extra)));
+    start_and_kill(case, &killed, threads, extra);
+    ok(&finish(sph(case, "--resume", &killed, threads, extra)));
     let got = outputs(&killed);
     assert_same(&expected, &got, &format!("{name}: resumed after SIGKILL"));
     let s = RunSummary::read(&killed).unwrap();
@@ -133,11 +150,18 @@ fn killed_run_resumes_bit_identically_with_checkpoints_by_wall_time() {
 }
 
 #[test]
+fn killed_run_resumes_bit_identically_with_a_diffusing_solute() {
+    let root = common::temp_dir("ckpt_kill_solute");
+    kill_and_resume_case(&still_water_with_solute(&root), &root, 2, &[]);
+}
+
+#[test]
 fn damaged_newest_checkpoint_is_skipped_and_incompatible_ones_are_refused() {
     let root = common::temp_dir("ckpt_refuse");
-    let expected = reference(&root, 1, &[]);
+    let case = &still_water();
+    let expected = reference(case, &root, 1, &[]);
     let out = root.join("again");
-    start_and_kill(&out, 1, &[]);
+    start_and_kill(case, &out, 1, &[]);
     // the kill leaves ≥ 1 checkpoint; make sure there are two to choose from
     let mut list = checkpoint::list(&out).unwrap();
     if list.len() < 2 {
@@ -146,7 +170,7 @@ fn damaged_newest_checkpoint_is_skipped_and_incompatible_ones_are_refused() {
         list = checkpoint::list(&out).unwrap();
     }
     // another case: refused, naming the field, exit 2, nothing touched
-    let o = finish(sph("--resume", &out, 1, &["--set", "numerics.cfl=0.1"]));
+    let o = finish(sph(case, "--resume", &out, 1, &["--set", "numerics.cfl=0.1"]));
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("another case") && err.contains("numerics.cfl") && err.contains("0.1"), "{err}");
@@ -156,19 +180,19 @@ fn damaged_newest_checkpoint_is_skipped_and_incompatible_ones_are_refused() {
     let mut c: Checkpoint<serde_json::Value> = checkpoint::decode(&original).unwrap();
     c.code_version = "0.0.0-other".into();
     std::fs::write(&newest, checkpoint::encode(&c).unwrap()).unwrap();
-    let o = finish(sph("--resume", &out, 1, &[]));
+    let o = finish(sph(case, "--resume", &out, 1, &[]));
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("code_version") && err.contains("0.0.0-other"), "{err}");
     // a truncated newest checkpoint (as a crash mid-write without the rename
     // would leave, were it not for the rename): skipped for the older one
     std::fs::write(&newest, &original[..original.len() / 2]).unwrap();
-    let o = finish(sph("--resume", &out, 1, &[]));
+    let o = finish(sph(case, "--resume", &out, 1, &[]));
     ok(&o);
     assert!(String::from_utf8_lossy(&o.stderr).contains("skipping damaged checkpoint"));
     assert_same(&expected, &outputs(&out), "resumed from the older checkpoint");
     // no checkpoint at all: refused, and no folder is created
-    let o = finish(sph("--resume", &root.join("empty"), 1, &[]));
+    let o = finish(sph(case, "--resume", &root.join("empty"), 1, &[]));
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("no checkpoint to resume from"), "{err}");
@@ -182,9 +206,10 @@ fn is_root() -> bool {
 #[test]
 fn unwritable_output_stops_the_run_and_leaves_the_last_checkpoint_usable() {
     let root = common::temp_dir("ckpt_unwritable");
-    let expected = reference(&root, 1, &[]);
+    let case = &still_water();
+    let expected = reference(case, &root, 1, &[]);
     let out = root.join("run");
-    let child = sph("--out", &out, 1, &[]).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
+    let child = sph(case, "--out", &out, 1, &[]).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
     let t0 = Instant::now();
     while !out.join(KILL_AFTER_FRAME).is_file() || checkpoint::list(&out).unwrap().is_empty() {
         assert!(t0.elapsed() < WAIT, "no checkpoint");
@@ -215,12 +240,12 @@ fn unwritable_output_stops_the_run_and_leaves_the_last_checkpoint_usable() {
         use std::os::unix::fs::PermissionsExt;
         std::fs::set_permissions(&frames, std::fs::Permissions::from_mode(0o755)).unwrap();
     }
-    ok(&finish(sph("--resume", &out, 1, &[])));
+    ok(&finish(sph(case, "--resume", &out, 1, &[])));
     assert_same(&expected, &outputs(&out), "resumed after the write failure");
     // an output folder that cannot be created: exit 1, naming it
     let blocked = root.join("file");
     std::fs::write(&blocked, b"x").unwrap();
-    let o = finish(sph("--out", &blocked.join("sub"), 1, &[]));
+    let o = finish(sph(case, "--out", &blocked.join("sub"), 1, &[]));
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains(&blocked.join("sub").display().to_string()), "{err}");
