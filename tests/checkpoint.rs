@@ -4,8 +4,9 @@
 //! threads, with checkpoints by step count and by wall time, and with the
 //! Adami walls and surface tension on, and with a diffusing solute; a damaged newest
 //! checkpoint is skipped; a checkpoint of another case or code version is
-//! refused; an output folder that becomes unwritable stops the run with exit
-//! code 1 naming the path and leaves the last checkpoint usable.
+//! refused; an output folder that becomes unwritable or a disk that fills up
+//! (a 128 kB tmpfs, where it can be mounted) stops the run with exit code 1
+//! naming the path and leaves the last checkpoint usable.
 //!
 //! The case: the still-water tank at Δx = 0.1 m (≈ 240 particles, ~11 000
 //! steps per simulated second), 0.6 s: about 1 s of wall time per run.
@@ -84,7 +85,9 @@ fn outputs(out: &Path) -> Vec<(String, Vec<u8>)> {
     for p in names {
         v.push((p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(&p).unwrap()));
     }
-    v.push(("frames.pvd".into(), std::fs::read(out.join("frames.pvd")).unwrap()));
+    if let Ok(pvd) = std::fs::read(out.join("frames.pvd")) {
+        v.push(("frames.pvd".into(), pvd));
+    }
     let mut s = RunSummary::read(out).unwrap();
     (s.wall_s, s.particle_steps_per_s, s.threads) = (0.0, 0.0, 0);
     v.push(("run.json (no timings)".into(), serde_json::to_vec_pretty(&s).unwrap()));
@@ -249,4 +252,70 @@ fn unwritable_output_stops_the_run_and_leaves_the_last_checkpoint_usable() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains(&blocked.join("sub").display().to_string()), "{err}");
+}
+
+/// A tmpfs of a given size mounted for one test (root with CAP_SYS_ADMIN only),
+/// unmounted when dropped.
+struct Tmpfs(PathBuf);
+
+impl Tmpfs {
+    fn mount(dir: &Path, size: &str) -> Option<Self> {
+        std::fs::create_dir_all(dir).ok()?;
+        let ok = Command::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])
+            .arg(dir)
+            .stderr(Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success());
+        ok.then(|| Self(dir.to_path_buf()))
+    }
+}
+
+impl Drop for Tmpfs {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(&self.0).status();
+    }
+}
+
+fn copy_tree(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        if e.file_type().unwrap().is_dir() {
+            copy_tree(&e.path(), &to.join(e.file_name()));
+        } else {
+            std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+        }
+    }
+}
+
+/// Size of the small disk: room for frame 0, the checkpoints and a frame or two
+/// (a frame is ~25 kB, a checkpoint ~22 kB at this resolution), not for all 7.
+const SMALL_DISK: &str = "128k";
+
+#[test]
+fn full_disk_stops_the_run_and_leaves_the_last_checkpoint_usable() {
+    let root = common::temp_dir("ckpt_full_disk");
+    let Some(disk) = Tmpfs::mount(&root.join("disk"), SMALL_DISK) else {
+        eprintln!("skipped: cannot mount a small tmpfs here (needs root with CAP_SYS_ADMIN)");
+        return;
+    };
+    let case = &still_water();
+    let no_vtu = ["--no-vtu"];
+    let expected = reference(case, &root, 1, &no_vtu);
+    let out = disk.0.join("run");
+    let o = finish(sph(case, "--out", &out, 1, &no_vtu));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("No space left on device") && err.contains(&out.display().to_string()), "names the path: {err}");
+    let (found, skipped) = checkpoint::newest_valid::<Saved>(&out).unwrap();
+    assert!(found.is_some() && skipped.is_empty(), "the last checkpoint is intact");
+    let tmp_left = std::fs::read_dir(out.join(checkpoint::DIR_NAME)).unwrap().any(|e| e.unwrap().file_name().to_string_lossy().ends_with(".tmp"));
+    assert!(!tmp_left, "no temporary file is left behind");
+    // space found elsewhere: move the run and resume it there
+    let moved = root.join("moved");
+    copy_tree(&out, &moved);
+    drop(disk);
+    ok(&finish(sph(case, "--resume", &moved, 1, &no_vtu)));
+    assert_same(&expected, &outputs(&moved), "resumed after the disk filled up");
 }
