@@ -117,6 +117,8 @@ pub fn evaluate_with(p: &Particles, nl: &NeighbourList, aux: &AuxFields, params:
     let chi_coef = params.interface_coefficient();
     let pb = params.background_pressure;
     let delta_h = params.delta * h;
+    // density-scaled CSF: ½(ρ_0,l + ρ_0,g)
+    let rho_mean0 = 0.5 * (params.phases[0].rho0 + params.phases[1].rho0);
     let conc = params.concentration;
     out.par_iter_mut().enumerate().for_each(|(i, rate)| {
         let (xi, zi, vxi, vzi) = (p.x[i], p.z[i], p.vx[i], p.vz[i]);
@@ -215,7 +217,8 @@ pub fn evaluate_with(p: &Particles, nl: &NeighbourList, aux: &AuxFields, params:
         }
         if let Some(f) = interface {
             // CSF acceleration (20), −(σ/ρ_i) κ_i n_i
-            let (sx, sz) = f.acceleration(i, rhoi, sigma);
+            let rho_csf = if params.surface_tension.density_scaled { rho_mean0 } else { rhoi };
+            let (sx, sz) = f.acceleration(i, rho_csf, sigma);
             ax += sx;
             az += sz;
         }

@@ -253,6 +253,11 @@ pub struct Numerics {
     /// Divide the curvature by Morris's neighbour-count correction. Default false.
     #[serde(default)]
     pub curvature_correction: bool,
+    /// Density-scaled CSF (Brackbill et al. 1992): the surface force density
+    /// σκ∇c weighted by 2ρ_i/(ρ_0,l + ρ_0,g), so that it acts mostly on the water
+    /// (same total force). Not in the paper. Default false.
+    #[serde(default)]
+    pub csf_density_scaled: bool,
     /// Background pressure P_b [Pa] in the momentum equation. Default 0.
     #[serde(default)]
     pub background_pressure: f64,

@@ -167,7 +167,7 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
         alpha: n.alpha,
         delta: n.delta,
         background_pressure: n.background_pressure,
-        surface_tension: crate::physics::surface_tension::SurfaceTensionParams { sigma: n.sigma, curvature_correction: n.curvature_correction },
+        surface_tension: crate::physics::surface_tension::SurfaceTensionParams { sigma: n.sigma, curvature_correction: n.curvature_correction, density_scaled: n.csf_density_scaled },
         xsph: n.xsph,
         continuity: n.continuity,
         wall_model: n.wall_model,

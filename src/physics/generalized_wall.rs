@@ -301,7 +301,7 @@ mod tests {
             alpha: 0.0,
             delta: 0.0,
             background_pressure: 0.0,
-            surface_tension: crate::physics::surface_tension::SurfaceTensionParams { sigma: 0.0, curvature_correction: false },
+            surface_tension: crate::physics::surface_tension::SurfaceTensionParams { sigma: 0.0, curvature_correction: false, density_scaled: false },
             xsph: 0.0,
             continuity: ContinuityForm::Volume,
             wall_model: WallModel::Adami,

@@ -35,6 +35,11 @@ pub struct SurfaceTensionParams {
     pub sigma: f64,
     /// Divide the curvature by Morris's neighbour-count correction. Default false.
     pub curvature_correction: bool,
+    /// Density-scaled CSF: a_i = −2σκ_i n_i/(ρ_0,l + ρ_0,g) instead of −(σ/ρ_i)κ_i n_i
+    /// (Brackbill, Kothe & Zemach 1992, §2: the smoothed delta function weighted by
+    /// ρ/ρ̄ keeps the total force and moves it onto the heavy phase). Default false.
+    #[serde(default)]
+    pub density_scaled: bool,
 }
 
 /// Per-particle interface fields, sized once and reused.
@@ -128,7 +133,9 @@ impl InterfaceFields {
         });
     }
 
-    /// CSF acceleration (x, z) [m/s²] of fluid particle i: −(σ/ρ_i) κ_i n_i.
+    /// CSF acceleration (x, z) [m/s²] of fluid particle i: −(σ/ρ_i) κ_i n_i, or
+    /// with the density scaling −σκ_i n_i/ρ_scale where the caller passes
+    /// `rho_i` = ½(ρ_0,l + ρ_0,g) for every particle.
     #[inline(always)]
     pub fn acceleration(&self, i: usize, rho_i: f64, sigma: f64) -> (f64, f64) {
         let f = -sigma / rho_i * self.kappa[i];
@@ -246,6 +253,35 @@ mod tests {
         // and it pulls inward: the force on the drop's right half points left
         let right: f64 = (0..p.n_fluid).filter(|&i| p.x[i] > 0.0).map(|i| p.mass[i] * f.acceleration(i, p.rho[i], sigma).0).sum();
         assert!(right < 0.0);
+    }
+
+    #[test]
+    fn density_scaled_csf_moves_the_pull_onto_the_water_and_strengthens_it_by_a_fifth() {
+        let dx = 0.002;
+        let h = 1.3 * dx;
+        let r = 0.03;
+        let p = drop(r, dx, r + 6.0 * h);
+        let f = fields(&p, h, false);
+        let sigma = 0.072;
+        let rho_mean = 0.5 * (1000.0 + 1.2);
+        // inward pull on the right half [N/m], plain and scaled; and the air's share
+        let pull = |scaled: bool, air_only: bool| -> f64 {
+            (0..p.n_fluid)
+                .filter(|&i| p.x[i] > 0.0 && (!air_only || p.phase[i] == Phase::Air))
+                .map(|i| p.mass[i] * f.acceleration(i, if scaled { rho_mean } else { p.rho[i] }, sigma).0)
+                .sum()
+        };
+        let (plain, scaled) = (pull(false, false), pull(true, false));
+        assert!(plain < 0.0 && scaled < 0.0);
+        // In the continuum the two totals are equal. Discretely the water side of the
+        // band carries more of |∇c̃| than the air side (the smoothed colour with c_j is
+        // not symmetric about the interface), so the scaled pull is larger: measured
+        // 1.21× here. This pins that finding (it shows in the Laplace Δp).
+        let ratio = scaled / plain;
+        assert!(ratio > 1.1 && ratio < 1.3, "plain {plain}, scaled {scaled}");
+        // air carries about half the pull in the paper's form, ≈ ρ_g/ρ̄ of it scaled
+        assert!(pull(false, true) / plain > 0.3);
+        assert!(pull(true, true) / scaled < 0.01);
     }
 
     #[test]

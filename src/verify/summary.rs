@@ -54,6 +54,7 @@ pub fn param_pairs(s: &RunSummary) -> Vec<(String, String)> {
         ("g [m/s^2]".into(), format!("{}", p.gravity)),
         ("sigma [N/m]".into(), format!("{}", p.surface_tension.sigma)),
         ("curvature_correction".into(), format!("{}", p.surface_tension.curvature_correction)),
+        ("csf_density_scaled".into(), format!("{}", p.surface_tension.density_scaled)),
         ("background_pressure [Pa]".into(), format!("{}", p.background_pressure)),
     ]
 }
