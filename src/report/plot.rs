@@ -36,19 +36,7 @@ pub enum Style {
     LinePoints,
     /// A dashed-look reference: thin line with square markers.
     Reference,
-    /// Small filled markers in shade k of n (blue → red), for scatter plots of a field.
-    Shade(usize, usize),
 }
-
-/// Shade k of n from blue (low) to red (high).
-fn shade(k: usize, n: usize) -> RGBColor {
-    let f = if n > 1 { k as f64 / (n - 1) as f64 } else { 0.0 };
-    let mix = |a: f64, b: f64| (a + (b - a) * f).round() as u8;
-    RGBColor(mix(49.0, 215.0), mix(54.0, 48.0), mix(149.0, 39.0))
-}
-
-/// Marker radius of a scatter plot [px].
-const SHADE_MARKER: u32 = 2;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
@@ -133,8 +121,6 @@ where
         let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|&(x, y)| usable(x, c.log_x) && usable(y, c.log_y)).collect();
         let col = if s.style == Style::Reference {
             BLACK
-        } else if let Style::Shade(k, n) = s.style {
-            shade(k, n)
         } else {
             colour += 1;
             PALETTE[(colour - 1) % PALETTE.len()]
@@ -158,12 +144,6 @@ where
                     )
                     .map_err(io_err)?;
                 }
-            }
-            Style::Shade(..) => {
-                ch.draw_series(pts.iter().map(|&p| Circle::new(p, SHADE_MARKER, col.filled())))
-                    .map_err(io_err)?
-                    .label(&s.label)
-                    .legend(move |(x, y)| Circle::new((x + SWATCH / 2, y), MARKER, col.filled()));
             }
             Style::Points => {
                 ch.draw_series(pts.iter().map(|&p| Circle::new(p, MARKER, col.filled())))

@@ -9,8 +9,10 @@ use plotters::prelude::*;
 pub const PANEL_WIDTH: u32 = 460;
 /// Panels per row.
 pub const COLUMNS: usize = 2;
-/// Dot radius [px].
-const DOT: u32 = 1;
+/// Dot radius as a fraction of the mean particle spacing on screen, and its range [px].
+const DOT_FRACTION: f64 = 0.4;
+const DOT_MIN: f64 = 1.0;
+const DOT_MAX: f64 = 6.0;
 const MARGIN: u32 = 8;
 const X_LABEL_AREA: u32 = 40;
 const Y_LABEL_AREA: u32 = 56;
@@ -123,6 +125,10 @@ pub fn render_scatter(s: &Scatter) -> Result<String, String> {
         draw_legend(&legend, &s.colouring)?;
         let areas = grid.split_evenly((rows, cols));
         for (area, panel) in areas.iter().zip(&s.panels) {
+            // mean spacing of the panel's particles over the window, on screen
+            let spacing = ((xr.1 - xr.0) * (zr.1 - zr.0) / panel.points.len().max(1) as f64).sqrt();
+            let px_per_m = plot_w as f64 / (xr.1 - xr.0);
+            let dot = (DOT_FRACTION * spacing * px_per_m).clamp(DOT_MIN, DOT_MAX).round() as u32;
             let mut ch = ChartBuilder::on(area)
                 .caption(&panel.caption, ("sans-serif", CAPTION_FONT))
                 .margin(MARGIN)
@@ -144,7 +150,7 @@ pub fn render_scatter(s: &Scatter) -> Result<String, String> {
                     .points
                     .iter()
                     .filter(|q| q[0].is_finite() && q[1].is_finite())
-                    .map(|q| Circle::new((q[0] as f64, q[1] as f64), DOT, colour_of(&s.colouring, q[2]).filled())),
+                    .map(|q| Circle::new((q[0] as f64, q[1] as f64), dot, colour_of(&s.colouring, q[2]).filled())),
             )
             .map_err(err)?;
         }

@@ -1,6 +1,7 @@
 //! Particle snapshots for a study's `snapshots` plots: the particle state at chosen
 //! times, e.g. the dam break on a walled bed at τ = 1.60, 2.82, 5.29, 7.45
-//! (Zamanipour et al. 2017, Fig. 11). They are taken from the frames when a run is
+//! (Zamanipour et al. 2017, Fig. 11) or the rising bubble's C at t = 0, 0.2, 0.5 s
+//! (Fig. 13). They are taken from the frames when a run is
 //! measured and kept in its `result.json` (positions and the coloured value as
 //! f32, enough for a picture), so the report can draw them after the frames are
 //! dropped.
@@ -27,6 +28,7 @@ pub const FIELDS: &[(&str, &str)] = &[
     ("speed", "|v| [m/s]"),
     ("vx", "v_x [m/s]"),
     ("vz", "v_z [m/s]"),
+    ("C", "C [kg/m³]"),
 ];
 
 /// The field a snapshot plot colours by (default `phase`).
@@ -65,6 +67,7 @@ fn value(p: &Particles, i: usize, field: &str) -> Option<f64> {
         "speed" => Some(p.vx[i].hypot(p.vz[i])),
         "vx" => Some(p.vx[i]),
         "vz" => Some(p.vz[i]),
+        "C" => Some(p.conc[i]),
         _ => None,
     }
 }

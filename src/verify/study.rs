@@ -54,7 +54,7 @@
 //! times = [1.60, 2.82, 5.29, 7.45]     # in time_scale units (τ) or seconds
 //! time_scale = "tau_per_s"             # also for metric_vs_time: plot against τ
 //! time_label = "τ = t√(2g/C) [-]"
-//! field = "phase"                      # or p, rho, speed, vx, vz
+//! field = "phase"                      # or p, rho, speed, vx, vz, C
 //! ```
 //!
 //! Unknown fields are errors; every error names the file and the field.
@@ -305,9 +305,6 @@ pub enum PlotKind {
     /// Particle scatter plots at chosen `times`, coloured by `field` (default
     /// phase), one picture per run with a panel per time (Fig. 11).
     Snapshots,
-    /// The particles coloured by a field at the analysis' chosen times (the
-    /// rising bubble's C, the paper's Fig. 13), one plot per run and time.
-    Scatter,
 }
 
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -326,7 +323,7 @@ pub struct PlotSpec {
     pub time_scale: Option<String>,
     /// Label with unit of the scaled time axis (default `t·SCALE [-]`).
     pub time_label: Option<String>,
-    /// Field the snapshots are coloured by (`phase`, `p`, `rho`, `speed`, `vx`, `vz`).
+    /// Field the snapshots are coloured by (`phase`, `p`, `rho`, `speed`, `vx`, `vz`, `C`).
     pub field: Option<String>,
 }
 

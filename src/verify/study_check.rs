@@ -281,9 +281,9 @@ fn check_plots(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<()> {
                     return Err(err(file, format!("{field}.field"), format!("`{f}`: one of {}", known.join(", "))));
                 }
             }
-            PlotKind::Profile | PlotKind::ProfileOverlay | PlotKind::Scatter => {
+            PlotKind::Profile | PlotKind::ProfileOverlay => {
                 if p.metric.is_some() || p.axis.is_some() || p.log {
-                    return Err(err(file, &field, "a profile or scatter plot takes no metric, axis or log"));
+                    return Err(err(file, &field, "a profile plot takes no metric, axis or log"));
                 }
             }
             PlotKind::MetricVsTime => {

@@ -78,43 +78,6 @@ fn profiles(c: &Ctx) -> Result<Vec<(String, String)>> {
     Ok(out)
 }
 
-/// One scatter plot per run and stored frame: particles binned by value into
-/// `SHADES` colours from the lowest to the highest value of that frame.
-fn scatters(c: &Ctx) -> Result<Vec<(String, String)>> {
-    let mut out = Vec::new();
-    for r in c.runs {
-        for (k, f) in r.measured.scatter.iter().enumerate() {
-            let (lo, hi) = f.points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| (a.min(q[2]), b.max(q[2])));
-            let span = if hi > lo { hi - lo } else { 1.0 };
-            let mut series: Vec<Series> = (0..SHADES)
-                .map(|s| {
-                    let (a, b) = (lo + span * s as f64 / SHADES as f64, lo + span * (s + 1) as f64 / SHADES as f64);
-                    Series { label: format!("{a:.3}–{b:.3}"), points: Vec::new(), style: Style::Shade(s, SHADES) }
-                })
-                .collect();
-            for q in &f.points {
-                let s = (((q[2] - lo) / span * SHADES as f64) as usize).min(SHADES - 1);
-                series[s].points.push((q[0], q[1]));
-            }
-            series.retain(|s| !s.points.is_empty());
-            let chart = Chart {
-                title: format!("{} at t = {:.3} s, run {}", f.field, f.t, r.run),
-                x_label: "x [m]".into(),
-                y_label: "z [m]".into(),
-                log_x: false,
-                log_y: false,
-                series,
-            };
-            let caption = format!("{} at t = {:.3} s, run {} ({}; legend: value bins)", f.field, f.t, r.run, f.selection);
-            out.push((caption, save(c, &format!("scatter_{}_{k}.svg", r.run), &chart)?));
-        }
-    }
-    Ok(out)
-}
-
-/// Colour bins of a scatter plot.
-const SHADES: usize = 8;
-
 fn profile_overlay(c: &Ctx) -> Result<Vec<(String, String)>> {
     let with: Vec<_> = c.runs.iter().filter_map(|r| r.measured.profile.as_ref().map(|p| (r, p))).collect();
     let Some((first_run, first)) = with.first() else { return Ok(Vec::new()) };
@@ -295,7 +258,6 @@ fn one(c: &Ctx, index: usize, p: &PlotSpec) -> Result<Vec<(String, String)>> {
         PlotKind::MetricVsTime => vs_time(c, p, metric),
         PlotKind::Snapshots => snapshots(c, index, p),
         PlotKind::MetricVsAxis => vs_axis(c, metric, p.axis.as_deref().unwrap_or_default(), p.log),
-        PlotKind::Scatter => scatters(c),
     }
 }
 

@@ -194,7 +194,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     series.columns.insert("height".into(), zs);
     series.columns.insert("wall_pressure_nd".into(), pw.iter().map(|v| v / p_scale).collect());
     series.columns.insert("wall_pressure".into(), pw);
-    Ok(Measured { metrics, scales, series, profile: None, snapshots: Vec::new(), scatter: Vec::new() })
+    Ok(Measured { metrics, scales, series, profile: None, snapshots: Vec::new() })
 }
 
 #[cfg(test)]

@@ -112,7 +112,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         ref_curve,
         more_refs: Vec::new(),
     };
-    Ok(Measured { metrics, scales, series, profile: Some(profile), snapshots: Vec::new(), scatter: Vec::new() })
+    Ok(Measured { metrics, scales, series, profile: Some(profile), snapshots: Vec::new() })
 }
 
 /// Points of a drawn reference curve.

@@ -282,7 +282,6 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         series,
         profile: Some(profile(&p, &col, summary.solver.dx)),
         snapshots: Vec::new(),
-        scatter: Vec::new(),
     })
 }
 

@@ -132,7 +132,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         ref_curve: vec![[0.0, exact], [r, exact], [r, 0.0], [far, 0.0]],
         more_refs: Vec::new(),
     };
-    Ok(Measured { metrics, scales, series, profile: Some(profile), snapshots: Vec::new(), scatter: Vec::new() })
+    Ok(Measured { metrics, scales, series, profile: Some(profile), snapshots: Vec::new() })
 }
 
 #[cfg(test)]

@@ -18,22 +18,6 @@ pub struct Measured {
     /// Particle snapshots the study's `snapshots` plots asked for.
     #[serde(default)]
     pub snapshots: Vec<crate::verify::snapshots::Snapshot>,
-    /// Particle fields at chosen times, for scatter plots (Fig. 13); may be empty.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub scatter: Vec<ScatterFrame>,
-}
-
-/// One frame's particles coloured by a field (subsampled to keep plots small).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ScatterFrame {
-    /// Frame time [s].
-    pub t: f64,
-    /// Field name with its unit ("C [kg/m^3]").
-    pub field: String,
-    /// Which particles are drawn (for the caption).
-    pub selection: String,
-    /// (x [m], z [m], value) per drawn particle.
-    pub points: Vec<[f64; 3]>,
 }
 
 /// A further reference curve of a profile, drawn beside the first.

@@ -12,7 +12,7 @@ pub mod laplace;
 pub mod measured;
 pub mod rising_bubble;
 
-pub use measured::{Measured, ProfileData, ProfilePoint, RefCurve, ScatterFrame, Series};
+pub use measured::{Measured, ProfileData, ProfilePoint, RefCurve, Series};
 
 use crate::case::Case;
 use crate::error::Result;

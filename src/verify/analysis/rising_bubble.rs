@@ -7,10 +7,11 @@
 //! against the exact 2D decay t_0/(t + t_0) of the same Gaussian (same moving
 //! centre), with V the rise velocity (32) V = ½√(g r (ρ_l − ρ_g)/ρ_l); the peak
 //! and its height; the bubble's centroid rise velocity against (32); the total
-//! solute Σ C_i V_i over time; the field C at those times for scatter plots
+//! solute Σ C_i V_i over time; the field C at those times is drawn by the study's
+//! `snapshots` plot
 //! (Fig. 13).
 
-use super::{Measured, MetricInfo, ProfileData, ProfilePoint, RefCurve, ScatterFrame, Series};
+use super::{Measured, MetricInfo, ProfileData, ProfilePoint, RefCurve, Series};
 use crate::case::schema::{FluidPhase, Shape};
 use crate::case::setup::initial_field;
 use crate::case::Case;
@@ -21,12 +22,8 @@ use crate::particles::{Particles, Phase};
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// Times of the centreline profiles and scatter plots [s] (Figs. 13–16).
+/// Times of the centreline profiles [s] (Figs. 14–16); the study's `snapshots` plot draws C at the same times (Fig. 13).
 pub const PROFILE_TIMES: [f64; 3] = [0.0, 0.2, 0.5];
-/// Particles with C above this fraction of the frame's peak are drawn in scatter plots.
-pub const SCATTER_FLOOR: f64 = 1.0e-3;
-/// Most particles per scatter plot (a stride subsamples beyond it).
-pub const MAX_SCATTER: usize = 1500;
 /// Points of a drawn analytical curve.
 const REF_POINTS: usize = 200;
 
@@ -60,7 +57,7 @@ pub const SERIES: &[MetricInfo] = &[
 
 pub const SCALES: &[MetricInfo] = &[MetricInfo { name: "rise_velocity_32", unit: "m/s", about: "V of eq. (32)" }];
 
-pub const METHOD: &str = "Centreline: fluid particles within Δx of the vertical line x = x_0 through the bubble's starting centre. The analytical forms use the water's D, t_0 = 1 s, c_0 = A√t_0 and a centre rising at V of (32): (31) decays as 1/√(t+t_0) (the 1D rate, as printed), the exact 2D solution of pure diffusion as t_0/(t+t_0); both are shown. Errors are relative L2 (Σ (C − C_ref)²/Σ C_ref² over the centreline particles) and the largest |C − C_ref| over the initial peak, at the last frame. Rise velocity: the air particles' mean height, differenced over the last output interval (and over the whole run). Σ C V with V = m/ρ over every frame. Profiles and scatter plots at the frames nearest t = 0, 0.2, 0.5 s.";
+pub const METHOD: &str = "Centreline: fluid particles within Δx of the vertical line x = x_0 through the bubble's starting centre. The analytical forms use the water's D, t_0 = 1 s, c_0 = A√t_0 and a centre rising at V of (32): (31) decays as 1/√(t+t_0) (the 1D rate, as printed), the exact 2D solution of pure diffusion as t_0/(t+t_0); both are shown. Errors are relative L2 (Σ (C − C_ref)²/Σ C_ref² over the centreline particles) and the largest |C − C_ref| over the initial peak, at the last frame. Rise velocity: the air particles' mean height, differenced over the last output interval (and over the whole run). Σ C V with V = m/ρ over every frame. Profiles and particle snapshots of C at the frames nearest t = 0, 0.2, 0.5 s.";
 
 /// The bubble: the first air circle of the case (centre, radius [m]).
 fn bubble_of(case: &Case, file: &str) -> Result<(f64, f64, f64)> {
@@ -83,19 +80,9 @@ fn centreline(p: &Particles, x0: f64, dx: f64) -> Vec<usize> {
     v
 }
 
-fn scatter(p: &Particles, t: f64) -> ScatterFrame {
-    let peak = extrema(p).1;
-    let keep: Vec<usize> = (0..p.n_fluid).filter(|&i| p.conc[i] > SCATTER_FLOOR * peak).collect();
-    let stride = keep.len().div_ceil(MAX_SCATTER).max(1);
-    let points = keep.iter().step_by(stride).map(|&i| [p.x[i], p.z[i], p.conc[i]]).collect();
-    let selection = format!("fluid particles with C > {SCATTER_FLOOR} × the peak, every {stride}th of {}", keep.len());
-    ScatterFrame { t, field: "C [kg/m^3]".into(), selection, points }
-}
-
-/// What one frame contributes: profile points and scatter at the profile times.
+/// What one frame contributes: profile points at the profile times.
 struct Samples {
     points: Vec<ProfilePoint>,
-    scatter: Vec<ScatterFrame>,
     times: Vec<f64>,
 }
 
@@ -111,7 +98,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let g = DiffusingGaussian { amplitude: g0.amplitude, t0: g0.width2 / (4.0 * d), d, cx: g0.cx, cz: g0.cz, rise: v32 };
     let half = 0.5 * case.time.output_interval;
     let (mut t, mut change, mut cz, mut peak) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let mut s = Samples { points: Vec::new(), scatter: Vec::new(), times: Vec::new() };
+    let mut s = Samples { points: Vec::new(), times: Vec::new() };
     let (mut s0, mut ext0, mut lo, mut hi) = (f64::NAN, (f64::NAN, f64::NAN), f64::INFINITY, f64::NEG_INFINITY);
     let mut last = None;
     for frame in super::frames(dir, case, summary) {
@@ -130,7 +117,6 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
             for i in centreline(&p, x0, dx) {
                 s.points.push(ProfilePoint { x: p.z[i], y: p.conc[i], y_ref: g.paper_31(tk, x0, p.z[i]), group: format!("t = {tk:.3} s") });
             }
-            s.scatter.push(scatter(&p, tk));
             s.times.push(tk);
         }
         last = Some((tk, p));
@@ -192,5 +178,5 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         ref_curve: curve(&|z| g.paper_31(te, x0, z)),
         more_refs,
     };
-    Ok(Measured { metrics, scales, series, profile: Some(profile), snapshots: Vec::new(), scatter: s.scatter })
+    Ok(Measured { metrics, scales, series, profile: Some(profile), snapshots: Vec::new() })
 }
