@@ -1,17 +1,22 @@
-//! Criterion benchmark of one predictor–corrector step on the two-phase still
-//! water at ~10k and ~40k fluid particles (all physics of the core solver on).
-//! Throughput is reported in particle-steps per second (criterion "elements").
+//! Criterion benchmarks of one predictor–corrector step of the standard
+//! benchmark case (`bench_bubble.toml`: still water with an air bubble, all
+//! physics on) at ~10k and ~40k fluid particles, and of the neighbour search
+//! (cell list and Verlet lists) at ~40k. Throughput is reported in
+//! particle-steps per second (criterion "elements"); `sph bench` gives the full table.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use twophase_sph::case::{build, load_case};
-use twophase_sph::integrator::Integrator;
+use twophase_sph::integrator::{Integrator, SKIN_FRACTION};
+
+/// The standard benchmark case, relative to the crate root.
+const CASE: &str = "verification/cases/bench_bubble.toml";
 
 fn step(c: &mut Criterion) {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("verification/cases/still_water.toml");
-    let mut group = c.benchmark_group("still_water_step");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(CASE);
+    let mut group = c.benchmark_group("bench_bubble_step");
     for (label, dx) in [("10k", 0.01), ("40k", 0.005)] {
         let case = load_case(&path, &[format!("numerics.dx={dx}")]).expect("case");
-        let s = build(&case, "still_water.toml").expect("setup");
+        let s = build(&case, CASE).expect("setup");
         let (mut p, params) = (s.particles, s.params);
         let mut integ = Integrator::new(&p, &params);
         group.throughput(Throughput::Elements(p.n_fluid as u64));
@@ -21,10 +26,10 @@ fn step(c: &mut Criterion) {
 }
 
 fn neighbours(c: &mut Criterion) {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("verification/cases/still_water.toml");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(CASE);
     let case = load_case(&path, &["numerics.dx=0.005".to_string()]).expect("case");
-    let s = build(&case, "still_water.toml").expect("setup");
-    let mut nl = twophase_sph::neighbours::NeighbourList::new(2.0 * s.params.h, 0.15 * s.params.h);
+    let s = build(&case, CASE).expect("setup");
+    let mut nl = twophase_sph::neighbours::NeighbourList::new(2.0 * s.params.h, SKIN_FRACTION * s.params.h);
     let mut group = c.benchmark_group("neighbour_search");
     group.throughput(Throughput::Elements(s.particles.n_fluid as u64));
     group.bench_function("cell_list_40k", |b| b.iter(|| nl.build(&s.particles)));

@@ -7,16 +7,20 @@
 //! positions, velocities and densities untouched).
 //! Two rate evaluations per step. Δt comes from the rates at φ^n
 //! ([`crate::timestep`]). The per-phase Shepard filter runs at the start of every
-//! N-th step. All buffers are sized once; a step does not allocate.
+//! N-th step. Every [`REORDER_BUILDS`] neighbour-list rebuilds the fluid
+//! particles are re-sorted by cell (deterministically) so that neighbours stay
+//! near in memory. All buffers are sized once; a step does not allocate.
 
-use crate::neighbours::{NeighbourList, NeighbourState};
+use crate::neighbours::reorder::CellOrder;
+use crate::neighbours::{NeighbourList, NeighbourState, PairKernel};
 use crate::params::{SolverParams, WallModel};
-use crate::particles::Particles;
+use crate::particles::{fluid_volumes, Particles, ReorderScratch};
 use crate::physics::generalized_wall::GeneralizedWalls;
 use crate::physics::shepard::shepard_filter;
-use crate::physics::surface_tension::InterfaceFields;
-use crate::rates::{concentration_norms, evaluate_with, update_pressure, AuxFields, Rate};
+use crate::physics::surface_tension::{InterfaceFields, Pairs};
+use crate::rates::{concentration_norms, evaluate_with, needs_kernel_values, sound_speeds, update_pressure, AuxFields, Rate};
 use crate::timestep::{time_step, TimeStep};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// What the integrator carries from one step to the next besides the particles:
@@ -30,10 +34,21 @@ pub struct IntegratorState {
     /// Steps taken.
     pub step: u64,
     pub neighbours: NeighbourState,
+    /// `NeighbourList::builds` at the last cell-order sort of the particles.
+    #[serde(default = "first_build")]
+    pub sorted_at: u64,
+}
+
+fn first_build() -> u64 {
+    1
 }
 
 /// Skin of the neighbour list as a fraction of h.
 pub const SKIN_FRACTION: f64 = 0.15;
+/// Neighbour-list rebuilds between two cell-order sorts of the particles. On a
+/// fully mixed particle order a step at 160k particles is 2.5× slower than in
+/// cell order (measured); the sort costs about one list build.
+pub const REORDER_BUILDS: u64 = 10;
 
 /// Time-stepping state: time, step counter, saved φ^n and reusable buffers.
 #[derive(Debug, Clone)]
@@ -52,6 +67,20 @@ pub struct Integrator {
     pub interface: InterfaceFields,
     /// Concentration normalisation N_i (empty unless the consistent form normalises).
     pub conc_norm: Vec<f64>,
+    /// Sound speed per fluid particle [m/s] (empty unless the force pass needs it).
+    pub sound: Vec<f64>,
+    /// Fluid volumes m_i/ρ_i of the last evaluation [m²].
+    pub volume: Vec<f64>,
+    /// Kernel values of every neighbour pair of the last evaluation.
+    pub kernel: PairKernel,
+    /// Re-sort the fluid particles by cell at a neighbour-list rebuild due at the
+    /// start of a step, once this many rebuilds have passed since the last sort
+    /// (default [`REORDER_BUILDS`]; 0: never). `Particles::id` keeps the set-up order.
+    pub reorder_builds: u64,
+    cell_order: CellOrder,
+    /// `nl.builds` after the last sort (the set-up order counts as sorted).
+    sorted_at: u64,
+    reorder_scratch: ReorderScratch,
     x0: Vec<f64>,
     z0: Vec<f64>,
     vx0: Vec<f64>,
@@ -79,6 +108,13 @@ impl Integrator {
             walls,
             interface: InterfaceFields::default(),
             conc_norm: Vec::new(),
+            sound: Vec::new(),
+            volume: Vec::new(),
+            kernel: PairKernel::default(),
+            reorder_builds: REORDER_BUILDS,
+            cell_order: CellOrder::default(),
+            sorted_at: 1,
+            reorder_scratch: ReorderScratch::default(),
             x0: vec![0.0; n],
             z0: vec![0.0; n],
             vx0: vec![0.0; n],
@@ -91,7 +127,7 @@ impl Integrator {
 
     /// The state to save between steps.
     pub fn state(&self) -> IntegratorState {
-        IntegratorState { t: self.t, step: self.step, neighbours: self.nl.state() }
+        IntegratorState { t: self.t, step: self.step, neighbours: self.nl.state(), sorted_at: self.sorted_at }
     }
 
     /// An integrator that continues from `s` with particles `p` exactly as the
@@ -100,6 +136,7 @@ impl Integrator {
         let mut integ = Self::new(p, params);
         integ.nl.restore(p, &s.neighbours);
         integ.t = s.t;
+        integ.sorted_at = s.sorted_at;
         integ.step = s.step;
         // the Adami transposition is keyed on the build count: redo it from the
         // restored list
@@ -118,13 +155,17 @@ impl Integrator {
         if params.wall_model == WallModel::Adami {
             self.walls.update(p, &self.nl, params);
         }
+        fluid_volumes(p, &mut self.volume);
+        self.kernel.compute(p, &self.nl, params.h, needs_kernel_values(params));
+        let pairs = Pairs { p, nl: &self.nl, kernel: &self.kernel, volume: &self.volume };
         let st = &params.surface_tension;
         if st.sigma > 0.0 {
-            self.interface.compute(p, &self.nl, params.h, st.curvature_correction);
+            self.interface.compute_with(&pairs, params.h, st.curvature_correction);
         }
-        concentration_norms(p, &self.nl, params, &mut self.conc_norm);
-        let aux = AuxFields { walls: &self.walls, interface: Some(&self.interface), conc_norm: &self.conc_norm };
-        evaluate_with(p, &self.nl, &aux, params, &mut self.rates);
+        concentration_norms(&pairs, params, &mut self.conc_norm);
+        sound_speeds(p, params, &mut self.sound);
+        let aux = AuxFields { walls: &self.walls, interface: Some(&self.interface), conc_norm: &self.conc_norm, sound: &self.sound };
+        evaluate_with(&pairs, &aux, params, &mut self.rates);
     }
 
     /// Advance one step, with Δt capped at `dt_cap` (to land on output times).
@@ -133,6 +174,9 @@ impl Integrator {
         let n = p.n_fluid;
         if params.concentration.fixed_particles {
             return self.advance_concentration_only(p, params, dt_cap);
+        }
+        if self.reorder_builds > 0 && self.nl.builds >= self.sorted_at + self.reorder_builds && self.nl.needs_rebuild(p) {
+            self.sort_by_cell(p);
         }
         if params.shepard_period > 0 && self.step > 0 && self.step % params.shepard_period as u64 == 0 {
             self.nl.update(p);
@@ -143,46 +187,24 @@ impl Integrator {
             shepard_filter(p, &self.nl, params.h, &mut self.scratch);
             if conc {
                 // keep each particle's solute C_i m_i/ρ_i: C/ρ is unchanged by the filter
-                for i in 0..n {
-                    p.conc[i] *= p.rho[i] / self.rho0[i];
-                }
+                let (rho, rho0) = (&p.rho, &self.rho0);
+                p.conc[..n].par_iter_mut().enumerate().for_each(|(i, c)| *c *= rho[i] / rho0[i]);
             }
         }
         self.eval(p, params);
         let ts = time_step(p, &self.rates, params);
         let dt = ts.dt.min(dt_cap);
         let half = 0.5 * dt;
-        self.x0.copy_from_slice(&p.x[..n]);
-        self.z0.copy_from_slice(&p.z[..n]);
-        self.vx0.copy_from_slice(&p.vx[..n]);
-        self.vz0.copy_from_slice(&p.vz[..n]);
-        self.rho0.copy_from_slice(&p.rho[..n]);
         let conc = params.concentration.active;
+        // predictor (saving φ^n on the way)
+        self.save_and_stage(p, half);
         if conc {
             self.conc0.copy_from_slice(&p.conc[..n]);
-        }
-        // predictor
-        for i in 0..n {
-            let r = &self.rates[i];
-            p.x[i] = self.x0[i] + half * (self.vx0[i] + r.xsph_vx);
-            p.z[i] = self.z0[i] + half * (self.vz0[i] + r.xsph_vz);
-            p.vx[i] = self.vx0[i] + half * r.ax;
-            p.vz[i] = self.vz0[i] + half * r.az;
-            p.rho[i] = self.rho0[i] + half * r.drho;
-        }
-        if conc {
             self.step_concentration(p, half);
         }
         self.eval(p, params);
         // corrector and final: φ^{n+1} = φ^n + Δt·rate(φ^{n+½})
-        for i in 0..n {
-            let r = &self.rates[i];
-            p.x[i] = self.x0[i] + dt * (p.vx[i] + r.xsph_vx);
-            p.z[i] = self.z0[i] + dt * (p.vz[i] + r.xsph_vz);
-            p.vx[i] = self.vx0[i] + dt * r.ax;
-            p.vz[i] = self.vz0[i] + dt * r.az;
-            p.rho[i] = self.rho0[i] + dt * r.drho;
-        }
+        self.stage(p, dt);
         if conc {
             self.step_concentration(p, dt);
         }
@@ -192,11 +214,50 @@ impl Integrator {
         ts
     }
 
+    /// Re-sort the fluid particles by cell and rebuild the neighbour lists
+    /// (between steps; the time loop does it every `reorder_builds` rebuilds).
+    pub fn sort_by_cell(&mut self, p: &mut Particles) {
+        self.cell_order.compute(p, self.nl.radius);
+        p.reorder_fluid(&self.cell_order.order, &mut self.reorder_scratch);
+        self.nl.build(p);
+        self.sorted_at = self.nl.builds;
+    }
+
     /// C ← C^n + dt·dC/dt (the last evaluation's rates).
     fn step_concentration(&self, p: &mut Particles, dt: f64) {
-        for (i, r) in self.rates.iter().enumerate() {
-            p.conc[i] = self.conc0[i] + dt * r.dconc;
-        }
+        let n = self.rates.len();
+        (&mut p.conc[..n], &self.conc0[..], &self.rates[..]).into_par_iter().for_each(|(c, c0, r)| *c = c0 + dt * r.dconc);
+    }
+
+    /// φ ← φ^n + s·rate(φ) for r, v, ρ (the positions with the current
+    /// velocity plus XSPH, taken before v is updated).
+    fn stage(&mut self, p: &mut Particles, s: f64) {
+        let n = p.n_fluid;
+        let state = (&mut p.x[..n], &mut p.z[..n], &mut p.vx[..n], &mut p.vz[..n], &mut p.rho[..n]);
+        let saved = (&self.x0[..], &self.z0[..], &self.vx0[..], &self.vz0[..], &self.rho0[..]);
+        (state, saved, &self.rates[..]).into_par_iter().for_each(|((x, z, vx, vz, rho), (x0, z0, vx0, vz0, rho0), r)| {
+            *x = x0 + s * (*vx + r.xsph_vx);
+            *z = z0 + s * (*vz + r.xsph_vz);
+            *vx = vx0 + s * r.ax;
+            *vz = vz0 + s * r.az;
+            *rho = rho0 + s * r.drho;
+        });
+    }
+
+    /// Save φ^n of r, v, ρ, then [`Self::stage`] (the predictor: v = v^n, so the
+    /// positions advance with v^n).
+    fn save_and_stage(&mut self, p: &mut Particles, s: f64) {
+        let n = p.n_fluid;
+        let state = (&mut p.x[..n], &mut p.z[..n], &mut p.vx[..n], &mut p.vz[..n], &mut p.rho[..n]);
+        let saved = (&mut self.x0[..], &mut self.z0[..], &mut self.vx0[..], &mut self.vz0[..], &mut self.rho0[..]);
+        (state, saved, &self.rates[..]).into_par_iter().for_each(|((x, z, vx, vz, rho), (x0, z0, vx0, vz0, rho0), r)| {
+            (*x0, *z0, *vx0, *vz0, *rho0) = (*x, *z, *vx, *vz, *rho);
+            *x = *x0 + s * (*vx0 + r.xsph_vx);
+            *z = *z0 + s * (*vz0 + r.xsph_vz);
+            *vx = *vx0 + s * r.ax;
+            *vz = *vz0 + s * r.az;
+            *rho = *rho0 + s * r.drho;
+        });
     }
 
     /// The fixed-particle step: the same predictor–corrector for C alone.
@@ -228,6 +289,13 @@ impl Integrator {
         p.vz[..n].copy_from_slice(&self.vz0);
         p.rho[..n].copy_from_slice(&self.rho0);
         p.conc[..n].copy_from_slice(&self.conc0);
+    }
+
+    /// Heap held by the step's buffers, lists and auxiliary fields [B].
+    pub fn heap_bytes(&self) -> usize {
+        use crate::memory::{vec_bytes, HeapBytes};
+        let saved = [&self.x0, &self.z0, &self.vx0, &self.vz0, &self.rho0, &self.conc0, &self.scratch, &self.conc_norm, &self.sound, &self.volume];
+        saved.iter().map(|v| vec_bytes(v)).sum::<usize>() + vec_bytes(&self.rates) + self.nl.heap_bytes() + self.walls.heap_bytes() + self.interface.heap_bytes() + self.kernel.heap_bytes()
     }
 
     /// The fluid particle whose CFL or force limit is the smallest at the last evaluation.

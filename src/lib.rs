@@ -20,6 +20,7 @@ pub mod case;
 pub mod error;
 pub mod integrator;
 pub mod kernel;
+pub mod memory;
 pub mod metrics;
 pub mod neighbours;
 pub mod output;

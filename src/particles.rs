@@ -33,6 +33,14 @@ impl Phase {
     pub const ALL: [Phase; 3] = [Phase::Water, Phase::Air, Phase::Wall];
 }
 
+/// Reusable buffers of [`Particles::reorder_fluid`].
+#[derive(Debug, Clone, Default)]
+pub struct ReorderScratch {
+    f: Vec<f64>,
+    phase: Vec<Phase>,
+    id: Vec<u32>,
+}
+
 /// Structure of arrays. All vectors have length `len()`. Serialisable as a whole
 /// (checkpoints store every field, so a field added here is saved and restored
 /// without further code).
@@ -62,6 +70,10 @@ pub struct Particles {
     pub nz: Vec<f64>,
     /// Number of fluid particles; they come first.
     pub n_fluid: usize,
+    /// Index of each particle in the order it was set up (the time loop
+    /// re-sorts fluid particles by cell; frames are written in this order).
+    #[serde(default)]
+    pub id: Vec<u32>,
 }
 
 impl Particles {
@@ -84,6 +96,7 @@ impl Particles {
     }
     #[allow(clippy::too_many_arguments)]
     fn push_raw(&mut self, x: f64, z: f64, rho: f64, mass: f64, phase: Phase, nx: f64, nz: f64) {
+        self.id.push(self.x.len() as u32);
         self.x.push(x);
         self.z.push(z);
         self.vx.push(0.0);
@@ -96,6 +109,65 @@ impl Particles {
         self.nx.push(nx);
         self.nz.push(nz);
     }
+    /// Put the fluid particles in the order `order` (new position k holds the
+    /// particle now at `order[k]`, a permutation of 0..n_fluid); walls stay.
+    /// `scratch` is reused storage (no allocation once sized).
+    pub fn reorder_fluid(&mut self, order: &[u32], scratch: &mut ReorderScratch) {
+        let n = self.n_fluid;
+        assert_eq!(order.len(), n);
+        fn permute<T: Copy>(v: &mut [T], order: &[u32], tmp: &mut Vec<T>) {
+            tmp.clear();
+            tmp.extend(order.iter().map(|&o| v[o as usize]));
+            v[..order.len()].copy_from_slice(tmp);
+        }
+        for v in [&mut self.x, &mut self.z, &mut self.vx, &mut self.vz, &mut self.rho, &mut self.p, &mut self.mass, &mut self.conc, &mut self.nx, &mut self.nz] {
+            permute(v, order, &mut scratch.f);
+        }
+        permute(&mut self.phase, order, &mut scratch.phase);
+        permute(&mut self.id, order, &mut scratch.id);
+    }
+
+    /// Whether every particle is at its set-up index.
+    pub fn in_setup_order(&self) -> bool {
+        self.id.iter().enumerate().all(|(k, &i)| i as usize == k)
+    }
+
+    /// Position of each set-up index: `position()[id] = current index`.
+    pub fn positions(&self) -> Vec<usize> {
+        let mut pos = vec![0; self.id.len()];
+        for (k, &i) in self.id.iter().enumerate() {
+            pos[i as usize] = k;
+        }
+        pos
+    }
+
+    /// A copy in set-up order (allocating: for output, not for the time loop).
+    pub fn to_setup_order(&self) -> Particles {
+        let pos = self.positions();
+        let take = |v: &Vec<f64>| pos.iter().map(|&k| v[k]).collect::<Vec<f64>>();
+        Particles {
+            x: take(&self.x),
+            z: take(&self.z),
+            vx: take(&self.vx),
+            vz: take(&self.vz),
+            rho: take(&self.rho),
+            p: take(&self.p),
+            mass: take(&self.mass),
+            conc: take(&self.conc),
+            phase: pos.iter().map(|&k| self.phase[k]).collect(),
+            nx: take(&self.nx),
+            nz: take(&self.nz),
+            n_fluid: self.n_fluid,
+            id: (0..self.id.len() as u32).collect(),
+        }
+    }
+
+    /// A per-fluid-particle field in set-up order.
+    pub fn fluid_field_in_setup_order(&self, v: &[f64]) -> Vec<f64> {
+        let pos = self.positions();
+        pos[..self.n_fluid.min(v.len())].iter().map(|&k| v[k]).collect()
+    }
+
     /// Number of particles of each phase (water, air, wall).
     pub fn count(&self, phase: Phase) -> usize {
         self.phase.iter().filter(|&&p| p == phase).count()
@@ -119,6 +191,27 @@ impl Particles {
         (0..self.n_fluid)
             .map(|i| (self.vx[i] * self.vx[i] + self.vz[i] * self.vz[i]).sqrt())
             .fold(0.0, f64::max)
+    }
+}
+
+/// The volume V_i = m_i/ρ_i of every fluid particle [m²] (one division per
+/// particle, reused by every pair term of an evaluation).
+pub fn fluid_volumes(p: &Particles, out: &mut Vec<f64>) {
+    use rayon::prelude::*;
+    out.resize(p.n_fluid, 0.0);
+    let (m, rho) = (&p.mass, &p.rho);
+    out.par_iter_mut().enumerate().for_each(|(i, v)| *v = m[i] / rho[i]);
+}
+
+impl crate::memory::HeapBytes for Particles {
+    fn heap_bytes(&self) -> usize {
+        use crate::memory::vec_bytes;
+        [&self.x, &self.z, &self.vx, &self.vz, &self.rho, &self.p, &self.mass, &self.conc, &self.nx, &self.nz]
+            .iter()
+            .map(|v| vec_bytes(v))
+            .sum::<usize>()
+            + vec_bytes(&self.phase)
+            + vec_bytes(&self.id)
     }
 }
 

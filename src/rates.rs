@@ -10,18 +10,18 @@
 //! order, so results are bit-identical on any thread count.
 
 use crate::kernel::Wendland;
-use crate::neighbours::NeighbourList;
+use crate::neighbours::{NeighbourList, PairKernel};
 use crate::params::{SolverParams, WallModel};
-use crate::particles::Particles;
-use crate::physics::concentration::{self, ConcentrationForm, ConcentrationPair};
+use crate::particles::{fluid_volumes, Particles};
+use crate::physics::concentration::{self, harmonic_mean, ConcentrationForm, ConcentrationPair};
 use crate::physics::continuity::continuity_term;
-use crate::physics::density_diffusion::{density_diffusion, DiffusionPair};
+use crate::physics::density_diffusion::{density_diffusion, DiffusionPair, HydrostaticDensity};
 use crate::physics::eos::{sound_speed, tait_pressure};
 use crate::physics::generalized_wall::{wall_terms, FluidParticle, GeneralizedWalls};
 use crate::physics::interface_pressure::interface_pressure;
 use crate::physics::momentum::pressure_term;
 use crate::physics::repulsive_wall::{wall_acceleration, WallContact};
-use crate::physics::surface_tension::InterfaceFields;
+use crate::physics::surface_tension::{InterfaceFields, Pairs};
 use crate::physics::viscosity::{artificial_viscosity, cleary_viscosity, ViscousPair};
 use rayon::prelude::*;
 
@@ -52,6 +52,25 @@ pub fn update_pressure(p: &mut Particles, params: &SolverParams) {
     });
 }
 
+/// Whether the force pass needs the sound speed of every particle (artificial
+/// viscosity or the Adami walls' terms).
+pub fn needs_sound_speeds(params: &SolverParams) -> bool {
+    params.alpha != 0.0 || params.wall_model == WallModel::Adami
+}
+
+/// The sound speed c_i = c_0(ρ_i/ρ_0)^((γ−1)/2) of every fluid particle [m/s]
+/// (one `powf` per particle instead of one per pair) when
+/// [`needs_sound_speeds`]; otherwise `out` is left empty.
+pub fn sound_speeds(p: &Particles, params: &SolverParams, out: &mut Vec<f64>) {
+    out.clear();
+    if !needs_sound_speeds(params) {
+        return;
+    }
+    out.resize(p.n_fluid, 0.0);
+    let (rho, phase) = (&p.rho, &p.phase);
+    out.par_iter_mut().enumerate().for_each(|(i, c)| *c = sound_speed(rho[i], &params.phases[phase[i].fluid_index()]));
+}
+
 /// Evaluate all rates at the current state (pressures must be up to date),
 /// computing the auxiliary fields it needs (Adami wall states, interface fields
 /// with σ > 0) into temporary, allocating storage. The time loop keeps those
@@ -61,34 +80,42 @@ pub fn evaluate(p: &Particles, nl: &NeighbourList, params: &SolverParams, out: &
     if params.wall_model == WallModel::Adami {
         walls.update(p, nl, params);
     }
+    let mut volume = Vec::new();
+    fluid_volumes(p, &mut volume);
+    let mut kernel = PairKernel::default();
+    kernel.compute(p, nl, params.h, needs_kernel_values(params));
+    let pairs = Pairs { p, nl, kernel: &kernel, volume: &volume };
     let mut interface = InterfaceFields::default();
     let st = &params.surface_tension;
     if st.sigma > 0.0 {
-        interface.compute(p, nl, params.h, st.curvature_correction);
+        interface.compute_with(&pairs, params.h, st.curvature_correction);
     }
     let mut norms = Vec::new();
-    concentration_norms(p, nl, params, &mut norms);
-    evaluate_with(p, nl, &AuxFields { walls: &walls, interface: Some(&interface), conc_norm: &norms }, params, out);
+    concentration_norms(&pairs, params, &mut norms);
+    let mut sound = Vec::new();
+    sound_speeds(p, params, &mut sound);
+    let aux = AuxFields { walls: &walls, interface: Some(&interface), conc_norm: &norms, sound: &sound };
+    evaluate_with(&pairs, &aux, params, out);
 }
 
 /// The concentration's lattice normalisation N_i per fluid particle
 /// (`physics::concentration::normalisation`) when the consistent form with
 /// normalisation is on; otherwise `out` is left empty (N̄_ij = 1).
-pub fn concentration_norms(p: &Particles, nl: &NeighbourList, params: &SolverParams, out: &mut Vec<f64>) {
+pub fn concentration_norms(pairs: &Pairs, params: &SolverParams, out: &mut Vec<f64>) {
+    let Pairs { p, nl, kernel, volume } = *pairs;
     let c = &params.concentration;
     out.clear();
     if !(c.active && c.normalise && c.form == ConcentrationForm::Consistent) {
         return;
     }
     out.resize(p.n_fluid, 1.0);
-    let (h, eta2) = (params.h, params.eta2());
-    let r_max2 = 4.0 * h * h;
+    let eta2 = params.eta2();
     out.par_iter_mut().enumerate().for_each(|(i, n)| {
-        let pairs = nl.fluid(i).iter().filter_map(|&j| {
+        let pairs = nl.fluid(i).iter().zip(kernel.f(nl, i)).filter(|(_, &f)| f != 0.0).map(|(&j, &f)| {
             let j = j as usize;
             let (rx, rz) = (p.x[i] - p.x[j], p.z[i] - p.z[j]);
             let r2 = rx * rx + rz * rz;
-            (r2 < r_max2).then(|| (p.mass[j] / p.rho[j], r2, Wendland::grad_factor(r2.sqrt(), h) * r2 / (r2 + eta2)))
+            (volume[j], r2, f * r2 / (r2 + eta2))
         });
         *n = concentration::normalisation(pairs);
     });
@@ -103,42 +130,57 @@ pub struct AuxFields<'a> {
     pub interface: Option<&'a InterfaceFields>,
     /// Concentration normalisation N_i ([`concentration_norms`]); empty: N̄_ij = 1.
     pub conc_norm: &'a [f64],
+    /// Sound speeds c_i ([`sound_speeds`]); empty: computed where needed.
+    pub sound: &'a [f64],
+}
+
+/// Whether the passes need the kernel values W as well as F (the colour pass of
+/// the surface tension).
+pub fn needs_kernel_values(params: &SolverParams) -> bool {
+    params.surface_tension.sigma > 0.0
+}
+
+/// The harmonic-mean diffusivity D̄ of each pair of fluid phases [m²/s].
+fn diffusivity_table(params: &SolverParams) -> [[f64; 2]; 2] {
+    let d = |a: usize, b: usize| harmonic_mean(params.phases[a].diffusivity, params.phases[b].diffusivity);
+    [[d(0, 0), d(0, 1)], [d(1, 0), d(1, 1)]]
 }
 
 /// Evaluate all rates given the auxiliary fields of this state.
-pub fn evaluate_with(p: &Particles, nl: &NeighbourList, aux: &AuxFields, params: &SolverParams, out: &mut Vec<Rate>) {
+pub fn evaluate_with(pairs: &Pairs, aux: &AuxFields, params: &SolverParams, out: &mut Vec<Rate>) {
+    let Pairs { p, nl, kernel, volume } = *pairs;
     let walls = aux.walls;
     let sigma = params.surface_tension.sigma;
     let interface = aux.interface.filter(|_| sigma > 0.0);
     out.resize(p.n_fluid, Rate::default());
     let h = params.h;
     let eta2 = params.eta2();
-    let r_max2 = 4.0 * h * h;
     let chi_coef = params.interface_coefficient();
     let pb = params.background_pressure;
     let delta_h = params.delta * h;
     // density-scaled CSF: ½(ρ_0,l + ρ_0,g)
     let rho_mean0 = 0.5 * (params.phases[0].rho0 + params.phases[1].rho0);
     let conc = params.concentration;
+    let d_bar = diffusivity_table(params);
+    let hydro = params.phases.map(|k| HydrostaticDensity::new(params.gravity, &k));
+    let sound = |j: usize, rho: f64, k| if aux.sound.is_empty() { sound_speed(rho, k) } else { aux.sound[j] };
     out.par_iter_mut().enumerate().for_each(|(i, rate)| {
         let (xi, zi, vxi, vzi) = (p.x[i], p.z[i], p.vx[i], p.vz[i]);
         let (rhoi, pi, phi) = (p.rho[i], p.p[i], p.phase[i]);
         let ki = &params.phases[phi.fluid_index()];
-        let ci = sound_speed(rhoi, ki);
+        let ci = sound(i, rhoi, ki);
         let (mut ax, mut az, mut drho, mut vs) = (0.0, 0.0, 0.0, 0.0f64);
         let (mut xvx, mut xvz) = (0.0, 0.0);
         let mut dconc = 0.0;
         let mut ddiff = 0.0;
-        for &j in nl.fluid(i) {
+        for (&j, &f) in nl.fluid(i).iter().zip(kernel.f(nl, i)) {
+            if f == 0.0 {
+                continue; // skin (|r_ij| ≥ 2h)
+            }
             let j = j as usize;
             let rx = xi - p.x[j];
             let rz = zi - p.z[j];
             let r2 = rx * rx + rz * rz;
-            if r2 >= r_max2 {
-                continue;
-            }
-            let r = r2.sqrt();
-            let f = Wendland::grad_factor(r, h);
             let (gx, gz) = (f * rx, f * rz);
             let (vx, vz) = (vxi - p.vx[j], vzi - p.vz[j]);
             let (rhoj, mj, phj) = (p.rho[j], p.mass[j], p.phase[j]);
@@ -148,8 +190,8 @@ pub fn evaluate_with(p: &Particles, nl: &NeighbourList, aux: &AuxFields, params:
             drho += continuity_term(params.continuity, mj, rhoi, rhoj, v_dot_grad);
             if delta_h != 0.0 && same {
                 // δ-SPH: kept apart from dρ/dt of the flow, which the solute's −C∇·v uses
-                let pair = DiffusionPair { rho_ji: rhoj - rhoi, z_ij: rz, f, r2, r2_eta: r2 + eta2, v_j: mj / rhoj };
-                ddiff += density_diffusion(delta_h * ki.c0, &pair, params.gravity, ki);
+                let pair = DiffusionPair { rho_ji: rhoj - rhoi, z_ij: rz, f, r2, r2_eta: r2 + eta2, v_j: volume[j] };
+                ddiff += density_diffusion(delta_h * ki.c0, &pair, &hydro[phi.fluid_index()]);
             }
             // momentum (6): pressure + interface (8) + viscosity (7)
             let pt = pressure_term(pi + pb, p.p[j] + pb, rhoi, rhoj);
@@ -158,7 +200,7 @@ pub fn evaluate_with(p: &Particles, nl: &NeighbourList, aux: &AuxFields, params:
             let pair = ViscousPair { nu_i: ki.nu, nu_j: kj.nu, rho_i: rhoi, rho_j: rhoj, v_dot_r, r2 };
             let mut bracket = pt + interface_pressure(chi_coef, pt, same) + cleary_viscosity(params.viscosity, &pair, h, eta2);
             if params.alpha != 0.0 {
-                let cj = sound_speed(rhoj, kj);
+                let cj = sound(j, rhoj, kj);
                 bracket += artificial_viscosity(params.alpha, 0.5 * (ci + cj), 0.5 * (rhoi + rhoj), &pair, h, eta2);
             }
             if conc.active {
@@ -166,11 +208,11 @@ pub fn evaluate_with(p: &Particles, nl: &NeighbourList, aux: &AuxFields, params:
                 let q = ConcentrationPair {
                     c_i: p.conc[i],
                     c_j: p.conc[j],
-                    d_i: ki.diffusivity,
-                    d_j: kj.diffusivity,
+                    d_bar: d_bar[phi.fluid_index()][phj.fluid_index()],
                     rho_i: rhoi,
                     rho_j: rhoj,
                     m_j: mj,
+                    v_j: volume[j],
                     f_ij: (rx * gx + rz * gz) / (r2 + eta2),
                     v_dot_grad,
                     norm_ij: if aux.conc_norm.is_empty() { 1.0 } else { 0.5 * (aux.conc_norm[i] + aux.conc_norm[j]) },
@@ -181,7 +223,7 @@ pub fn evaluate_with(p: &Particles, nl: &NeighbourList, aux: &AuxFields, params:
             az -= mj * bracket * gz;
             vs = vs.max(h * v_dot_r.abs() / (r2 + eta2));
             if params.xsph != 0.0 && same {
-                let w = Wendland::w(r, h) * mj / (0.5 * (rhoi + rhoj));
+                let w = Wendland::w(r2.sqrt(), h) * mj / (0.5 * (rhoi + rhoj));
                 xvx -= w * vx;
                 xvz -= w * vz;
             }

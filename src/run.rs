@@ -30,21 +30,24 @@ use std::time::Instant;
 /// Δt below this fraction of the first step's Δt stops the run.
 pub const DT_COLLAPSE: f64 = 1e-4;
 
-/// Write a frame, with colour and curvature when surface tension is on (the
-/// interface fields recomputed at this state).
+/// Write a frame in set-up particle order (the time loop re-sorts particles by
+/// cell), with colour and curvature when surface tension is on (the interface
+/// fields recomputed at this state).
 fn write_frame(frames: &mut FrameWriter, integ: &mut Integrator, p: &Particles, params: &SolverParams) -> Result<()> {
     let st = params.surface_tension;
+    let ordered = p.to_setup_order();
     if st.sigma > 0.0 {
         integ.nl.update(p);
         integ.interface.compute(p, &integ.nl, params.h, st.curvature_correction);
         let f = &integ.interface;
+        let (colour, kappa) = (p.fluid_field_in_setup_order(&f.colour), p.fluid_field_in_setup_order(&f.kappa));
         let extra = [
-            ExtraColumn { header: "colour [-]", name: "colour", values: &f.colour },
-            ExtraColumn { header: "curvature [1/m]", name: "curvature", values: &f.kappa },
+            ExtraColumn { header: "colour [-]", name: "colour", values: &colour },
+            ExtraColumn { header: "curvature [1/m]", name: "curvature", values: &kappa },
         ];
-        frames.write_with(p, integ.t, &extra)?;
+        frames.write_with(&ordered, integ.t, &extra)?;
     } else {
-        frames.write(p, integ.t)?;
+        frames.write(&ordered, integ.t)?;
     }
     Ok(())
 }
@@ -242,13 +245,13 @@ impl<'a> Session<'a> {
             if let Some((i, msg)) = check_state(p, &self.case.domain) {
                 integ.restore_previous(p);
                 crate::rates::update_pressure(p, params);
-                failure = Some(SphError::Blowup { step: integ.step, t: integ.t, particle: i, phase: p.phase[i].name(), message: msg });
+                failure = Some(SphError::Blowup { step: integ.step, t: integ.t, particle: p.id[i] as usize, phase: p.phase[i].name(), message: msg });
             } else if ts.dt < DT_COLLAPSE * dt0 || !ts.dt.is_finite() {
                 let i = integ.limiting_particle(p, params);
                 failure = Some(SphError::Blowup {
                     step: integ.step,
                     t: integ.t,
-                    particle: i,
+                    particle: p.id[i] as usize,
                     phase: p.phase[i].name(),
                     message: format!("time step collapsed to {:.3e} s, below {DT_COLLAPSE:e} of the initial {dt0:.3e} s (cfl {:.3e}, force {:.3e}, viscous {:.3e})", ts.dt, ts.dt_cfl, ts.dt_force, ts.dt_visc),
                 });
@@ -316,7 +319,7 @@ pub fn run_case(case: &Case, file: &str, opts: &RunOptions) -> Result<RunOutcome
         None => {
             checkpoint::remove_all(&opts.out)?;
             let frame_times = s.frames.entries().iter().map(|e| e.0).collect();
-            Ok(RunOutcome { summary, particles: s.p, frame_times })
+            Ok(RunOutcome { summary, particles: s.p.to_setup_order(), frame_times })
         }
     }
 }

@@ -112,7 +112,11 @@ fn run_steps(threads: usize, steps: usize) -> Particles {
         let s = build(&c, "still_water.toml").unwrap();
         let (mut p, params) = (s.particles, s.params);
         let mut integ = Integrator::new(&p, &params);
-        for _ in 0..steps {
+        integ.reorder_builds = 1; // re-sort at every rebuild due at a step's start
+        for k in 0..steps {
+            if k == steps / 2 {
+                integ.sort_by_cell(&mut p); // this coarse tank rebuilds its lists rarely
+            }
             integ.advance(&mut p, &params, f64::INFINITY);
         }
         p
@@ -121,7 +125,8 @@ fn run_steps(threads: usize, steps: usize) -> Particles {
 
 #[test]
 fn bit_identical_on_one_and_two_threads() {
-    // 70 steps: crosses two Shepard-filter steps and several neighbour rebuilds.
+    // 70 steps: crosses two Shepard-filter steps and a cell-order re-sort of the
+    // particles with its neighbour-list rebuild.
     let a = run_steps(1, 70);
     let b = run_steps(2, 70);
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
@@ -130,7 +135,9 @@ fn bit_identical_on_one_and_two_threads() {
     assert_eq!(bits(&a.vx), bits(&b.vx));
     assert_eq!(bits(&a.vz), bits(&b.vz));
     assert_eq!(bits(&a.rho), bits(&b.rho));
+    assert_eq!(a.id, b.id);
     assert!(a.max_fluid_speed() > 0.0, "something moved");
+    assert!(!a.in_setup_order(), "the particles were re-sorted by cell at least once");
 }
 
 #[test]

@@ -1,10 +1,15 @@
 //! `sph`: run one case file. `sph run CASE.toml --out DIR [--set k=v ...]
 //! [--checkpoint-steps K] [--checkpoint-seconds S]`; continue a killed run with
 //! `sph run CASE.toml --resume DIR [--set k=v ...]` (the same case and overrides).
+//! Measure throughput: `sph bench [--particles N,...] [--threads T,...] [--case FILE]
+//! [--pysph] [--report DIR] [--json] [--steps N]` (`twophase_sph::bench`).
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use twophase_sph::bench::machine::Machine;
+use twophase_sph::bench::report::Report;
+use twophase_sph::bench::{measure, BenchRow, BenchSpec};
 use twophase_sph::case::load_case;
 use twophase_sph::run::{run_case, CheckpointPolicy, RunOptions};
 use twophase_sph::SphError;
@@ -50,42 +55,127 @@ enum Cmd {
     },
     /// Measure throughput on the standard two-phase benchmark case.
     Bench {
-        /// Fluid particle counts (approximate), comma-separated.
-        #[arg(long, value_delimiter = ',', default_value = "10000,40000,160000,640000")]
+        /// Fluid particle counts (approximate; Δx = √(1 m²/N)), comma-separated.
+        /// Default 10000,40000,160000,640000 on the standard case, the case's own Δx with --case.
+        #[arg(long, value_delimiter = ',')]
         particles: Vec<usize>,
         /// Thread counts, comma-separated (default: 1 and all cores).
         #[arg(long, value_delimiter = ',')]
         threads: Vec<usize>,
         /// Benchmark case file.
-        #[arg(long, default_value = "verification/cases/bench_bubble.toml")]
+        #[arg(long, default_value = DEFAULT_CASE)]
         case: PathBuf,
+        /// Also measure the PySPH-comparable single-phase dam break (at its own Δx).
+        #[arg(long)]
+        pysph: bool,
+        /// The PySPH-comparable case file.
+        #[arg(long, default_value = PYSPH_CASE)]
+        pysph_case: PathBuf,
+        /// Write DIR/performance/ (Markdown, CSV, plots; implies --pysph).
+        #[arg(long, value_name = "DIR")]
+        report: Option<PathBuf>,
         /// Print JSON objects (one per line) instead of a table.
         #[arg(long)]
         json: bool,
+        /// Time exactly this many steps per measurement (for profiling; default:
+        /// 3 windows of at least 5 steps and 2 s, the fastest reported).
+        #[arg(long)]
+        steps: Option<usize>,
     },
 }
 
-fn bench(particles: &[usize], threads: &[usize], case: &std::path::Path, json: bool) -> Result<(), SphError> {
-    let threads = if threads.is_empty() {
-        let all = std::thread::available_parallelism().map_or(1, |n| n.get());
-        if all > 1 { vec![1, all] } else { vec![1] }
+/// The standard two-phase benchmark case.
+const DEFAULT_CASE: &str = "verification/cases/bench_bubble.toml";
+/// The single-phase dam break set up as PySPH's `dam_break_2d` example.
+const PYSPH_CASE: &str = "verification/cases/dam_break_pysph.toml";
+/// Particle counts measured by default on the standard case.
+const DEFAULT_PARTICLES: [usize; 4] = [10_000, 40_000, 160_000, 640_000];
+
+/// What `sph bench` was asked for.
+struct BenchArgs {
+    particles: Vec<Option<usize>>,
+    threads: Vec<usize>,
+    case: PathBuf,
+    pysph_case: Option<PathBuf>,
+    report: Option<PathBuf>,
+    json: bool,
+    steps: Option<usize>,
+}
+
+fn print_row(r: &BenchRow, json: bool) {
+    if json {
+        println!("{}", serde_json::to_string(r).unwrap_or_default());
     } else {
-        threads.to_vec()
-    };
-    if !json {
-        println!("{:>10} {:>8} {:>12} {:>22} {:>26} {:>18}", "particles", "threads", "neighbours", "particle-steps/s", "pair interactions/s", "bytes/particle");
+        println!(
+            "{:>16} {:>9} {:>8} {:>11.1} {:>17.4e} {:>21.4e} {:>21.4e} {:>15.0}",
+            r.case, r.particles, r.threads, r.neighbours_mean, r.particle_steps_per_s, r.pair_interactions_per_s, r.pair_interactions_per_s_per_thread, r.bytes_per_particle
+        );
     }
-    for &n in particles {
-        for &t in &threads {
-            let r = twophase_sph::bench::measure(case, n, t)?;
-            if json {
-                println!("{}", serde_json::to_string(&r).unwrap_or_default());
-            } else {
-                println!("{:>10} {:>8} {:>12.1} {:>22.4e} {:>26.4e} {:>18.0}", r.particles, r.threads, r.neighbours_mean, r.particle_steps_per_s, r.pair_interactions_per_s, r.bytes_per_particle);
-            }
+}
+
+fn bench(a: &BenchArgs) -> Result<(), SphError> {
+    let machine = Machine::now();
+    if !a.json {
+        println!("# {} cores, {}, load average {:.2} {:.2} {:.2}", machine.cores, machine.cpu_model, machine.load_before[0], machine.load_before[1], machine.load_before[2]);
+        println!(
+            "{:>16} {:>9} {:>8} {:>11} {:>17} {:>21} {:>21} {:>15}",
+            "case", "particles", "threads", "neighbours", "particle-steps/s", "pair interactions/s", "pairs/s per thread", "bytes/particle"
+        );
+    }
+    let mut rows = Vec::new();
+    for &n in &a.particles {
+        if let Some(n) = n {
+            twophase_sph::bench::check_memory(n)?;
+        }
+        for &t in &a.threads {
+            let r = measure(&BenchSpec { case: &a.case, particles: n, threads: t, steps: a.steps })?;
+            print_row(&r, a.json);
+            rows.push(r);
         }
     }
+    let mut pysph = Vec::new();
+    if let Some(case) = &a.pysph_case {
+        for &t in &a.threads {
+            let r = measure(&BenchSpec { case, particles: None, threads: t, steps: a.steps })?;
+            print_row(&r, a.json);
+            pysph.push(r);
+        }
+    }
+    if let Some(dir) = &a.report {
+        twophase_sph::bench::report::write(dir, &Report { machine: &machine, rows: &rows, pysph: &pysph })?;
+        eprintln!("wrote {}", dir.join("performance").display());
+    }
     Ok(())
+}
+
+/// The bench subcommand's options as parsed.
+struct BenchCli {
+    particles: Vec<usize>,
+    threads: Vec<usize>,
+    case: PathBuf,
+    pysph: Option<PathBuf>,
+    report: Option<PathBuf>,
+    json: bool,
+    steps: Option<usize>,
+}
+
+fn bench_args(c: BenchCli) -> BenchArgs {
+    let BenchCli { particles, threads, case, pysph, report, json, steps } = c;
+    let threads = if threads.is_empty() {
+        let all = twophase_sph::bench::machine::cores();
+        if all > 1 { vec![1, all] } else { vec![1] }
+    } else {
+        threads
+    };
+    let particles = if !particles.is_empty() {
+        particles.into_iter().map(Some).collect()
+    } else if case == std::path::Path::new(DEFAULT_CASE) {
+        DEFAULT_PARTICLES.iter().map(|&n| Some(n)).collect()
+    } else {
+        vec![None]
+    };
+    let pysph_case = pysph.or_else(|| report.as_ref().map(|_| PathBuf::from(PYSPH_CASE)));
+    BenchArgs { particles, threads, case, pysph_case, report, json, steps }
 }
 
 fn set_threads(n: Option<usize>) -> Result<(), SphError> {
@@ -180,7 +270,10 @@ fn main() -> ExitCode {
         Cmd::Run { case, out, resume, checkpoint_steps, checkpoint_seconds, sets, threads, no_vtu, quiet } => {
             set_threads(threads).and_then(|_| run(RunArgs { case, out, resume, sets, checkpoint_steps, checkpoint_seconds, no_vtu, quiet }))
         }
-        Cmd::Bench { particles, threads, case, json } => bench(&particles, &threads, &case, json),
+        Cmd::Bench { particles, threads, case, pysph, pysph_case, report, json, steps } => {
+            let pysph = pysph.then_some(pysph_case);
+            bench(&bench_args(BenchCli { particles, threads, case, pysph, report, json, steps }))
+        }
     };
     match res {
         Ok(()) => ExitCode::SUCCESS,

@@ -34,7 +34,7 @@ mod tests {
         nl.build(p);
         for i in 0..p.n_fluid {
             let bf = neighbours(i, &p.x, &p.z, range + skin);
-            assert_eq!(nl.lists[i], bf, "particle {i}");
+            assert_eq!(nl.list(i), &bf[..], "particle {i}");
             let nf = nl.fluid(i).len();
             assert!(nl.fluid(i).iter().all(|&j| (j as usize) < p.n_fluid));
             assert!(nl.walls(i).iter().all(|&j| (j as usize) >= p.n_fluid));

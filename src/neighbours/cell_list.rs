@@ -48,6 +48,13 @@ pub struct CellList {
     fill: Vec<u32>,
 }
 
+impl crate::memory::HeapBytes for CellList {
+    fn heap_bytes(&self) -> usize {
+        use crate::memory::vec_bytes;
+        vec_bytes(&self.start) + vec_bytes(&self.items) + vec_bytes(&self.cell_of) + vec_bytes(&self.fill)
+    }
+}
+
 impl CellList {
     /// Bin the points (x, z) into cells of side `size`.
     pub fn build(&mut self, x: &[f64], z: &[f64], size: f64) {

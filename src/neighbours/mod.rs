@@ -6,13 +6,19 @@
 //! come first (indices < n_fluid), wall neighbours after. A Verlet skin lets one
 //! list serve many evaluations: it is rebuilt once any fluid particle has moved
 //! more than half the skin, so no pair within 2h is ever missed, and the extra
-//! pairs contribute exact zeros (the kernel vanishes beyond 2h).
+//! pairs contribute exact zeros (the kernel vanishes beyond 2h). The lists are
+//! stored contiguously (one index array with offsets, no allocation per
+//! particle) and built in parallel in fixed chunks of particles.
 
 pub mod brute_force;
 pub mod cell_list;
+pub mod pair_kernel;
+pub mod reorder;
 
 pub use cell_list::CellList;
+pub use pair_kernel::PairKernel;
 
+use crate::memory::{vec_bytes, HeapBytes};
 use crate::particles::Particles;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -29,13 +35,21 @@ pub struct NeighbourState {
     pub builds: u64,
 }
 
-/// Per-fluid-particle neighbour lists.
+/// Fluid particles per task of the parallel build (each task fills its own
+/// buffer, concatenated in particle order, so the lists do not depend on the
+/// thread count).
+pub const BUILD_CHUNK: usize = 2048;
+
+/// Per-fluid-particle neighbour lists, stored contiguously (compressed rows):
+/// the list of fluid particle i is `items[start[i]..start[i+1]]`, its fluid part
+/// ending at `fluid_end[i]`.
 #[derive(Debug, Clone, Default)]
 pub struct NeighbourList {
-    /// For fluid particle i: neighbour indices j ≠ i with |r_ij| < radius, ascending.
-    pub lists: Vec<Vec<u32>>,
-    /// How many of `lists[i]` are fluid particles (they come first).
-    pub n_fluid_neighbours: Vec<u32>,
+    start: Vec<u32>,
+    fluid_end: Vec<u32>,
+    items: Vec<u32>,
+    /// The fluid particle whose list holds each entry of `items`.
+    owner: Vec<u32>,
     /// Search radius used [m].
     pub radius: f64,
     /// Skin [m] = radius − interaction range.
@@ -46,6 +60,8 @@ pub struct NeighbourList {
     /// Number of builds so far (diagnostics).
     pub builds: u64,
     cells: CellList,
+    /// Per build task: its neighbour indices and, per particle, (list length, fluid part).
+    chunks: Vec<(Vec<u32>, Vec<(u32, u32)>)>,
 }
 
 impl NeighbourList {
@@ -58,24 +74,40 @@ impl NeighbourList {
     pub fn build(&mut self, p: &Particles) {
         let n = p.n_fluid;
         self.cells.build(&p.x, &p.z, self.radius);
-        self.lists.resize_with(n, Vec::new);
-        self.n_fluid_neighbours.resize(n, 0);
+        let n_chunks = n.div_ceil(BUILD_CHUNK);
+        self.chunks.resize_with(n_chunks, Default::default);
         let cells = &self.cells;
         let r2 = self.radius * self.radius;
-        self.lists
-            .par_iter_mut()
-            .zip(self.n_fluid_neighbours.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, (list, nf))| {
-                list.clear();
+        self.chunks.par_iter_mut().enumerate().for_each(|(c, (items, lens))| {
+            items.clear();
+            lens.clear();
+            for i in c * BUILD_CHUNK..((c + 1) * BUILD_CHUNK).min(n) {
+                let first = items.len();
                 cells.neighbours_of(p.x[i], p.z[i], &p.x, &p.z, r2, |j| {
                     if j as usize != i {
-                        list.push(j);
+                        items.push(j);
                     }
                 });
+                let list = &mut items[first..];
                 list.sort_unstable();
-                *nf = list.partition_point(|&j| (j as usize) < n) as u32;
-            });
+                let nf = list.partition_point(|&j| (j as usize) < n);
+                lens.push((list.len() as u32, nf as u32));
+            }
+        });
+        self.start.clear();
+        self.fluid_end.clear();
+        self.items.clear();
+        self.owner.clear();
+        self.start.push(0);
+        for (c, (items, lens)) in self.chunks[..n_chunks].iter().enumerate() {
+            for (k, &(len, nf)) in lens.iter().enumerate() {
+                let s = *self.start.last().unwrap_or(&0);
+                self.fluid_end.push(s + nf);
+                self.start.push(s + len);
+                self.owner.extend(std::iter::repeat_n((c * BUILD_CHUNK + k) as u32, len as usize));
+            }
+            self.items.extend_from_slice(items);
+        }
         self.x_ref.clear();
         self.x_ref.extend_from_slice(&p.x[..n]);
         self.z_ref.clear();
@@ -104,7 +136,7 @@ impl NeighbourList {
     /// Rebuild only if some fluid particle moved more than skin/2 since the last build.
     /// Returns whether it rebuilt.
     pub fn update(&mut self, p: &Particles) -> bool {
-        if self.x_ref.len() != p.n_fluid || self.needs_rebuild(p) {
+        if self.needs_rebuild(p) {
             self.build(p);
             true
         } else {
@@ -112,30 +144,67 @@ impl NeighbourList {
         }
     }
 
-    fn needs_rebuild(&self, p: &Particles) -> bool {
+    /// Whether some fluid particle moved more than skin/2 since the last build
+    /// (or the particle count changed).
+    pub fn needs_rebuild(&self, p: &Particles) -> bool {
+        if self.x_ref.len() != p.n_fluid {
+            return true;
+        }
         let lim2 = 0.25 * self.skin * self.skin;
-        (0..p.n_fluid).any(|i| {
+        (0..p.n_fluid).into_par_iter().any(|i| {
             let dx = p.x[i] - self.x_ref[i];
             let dz = p.z[i] - self.z_ref[i];
             dx * dx + dz * dz > lim2
         })
     }
 
+    /// All neighbours of fluid particle i (fluid first, then walls), each part ascending.
+    #[inline(always)]
+    pub fn list(&self, i: usize) -> &[u32] {
+        &self.items[self.start[i] as usize..self.start[i + 1] as usize]
+    }
     /// Fluid neighbours of i.
     #[inline(always)]
     pub fn fluid(&self, i: usize) -> &[u32] {
-        &self.lists[i][..self.n_fluid_neighbours[i] as usize]
+        &self.items[self.start[i] as usize..self.fluid_end[i] as usize]
     }
     /// Wall neighbours of i.
     #[inline(always)]
     pub fn walls(&self, i: usize) -> &[u32] {
-        &self.lists[i][self.n_fluid_neighbours[i] as usize..]
+        &self.items[self.fluid_end[i] as usize..self.start[i + 1] as usize]
+    }
+    /// Offset of fluid particle i's list in [`Self::items`].
+    #[inline(always)]
+    pub fn offset(&self, i: usize) -> usize {
+        self.start[i] as usize
+    }
+    /// Every list entry, particle by particle.
+    pub fn items(&self) -> &[u32] {
+        &self.items
+    }
+    /// The fluid particle owning each entry of [`Self::items`].
+    pub fn owners(&self) -> &[u32] {
+        &self.owner
+    }
+    /// Number of fluid particles the lists are for.
+    pub fn len(&self) -> usize {
+        self.fluid_end.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.fluid_end.is_empty()
     }
     /// Mean number of neighbours per fluid particle within the search radius.
     pub fn mean_neighbours(&self) -> f64 {
-        if self.lists.is_empty() {
+        if self.is_empty() {
             return 0.0;
         }
-        self.lists.iter().map(|l| l.len()).sum::<usize>() as f64 / self.lists.len() as f64
+        self.items.len() as f64 / self.len() as f64
+    }
+}
+
+impl HeapBytes for NeighbourList {
+    fn heap_bytes(&self) -> usize {
+        let chunks: usize = self.chunks.iter().map(|(a, b)| vec_bytes(a) + vec_bytes(b)).sum();
+        vec_bytes(&self.start) + vec_bytes(&self.fluid_end) + vec_bytes(&self.items) + vec_bytes(&self.owner) + vec_bytes(&self.x_ref) + vec_bytes(&self.z_ref) + self.cells.heap_bytes() + chunks + vec_bytes(&self.chunks)
     }
 }

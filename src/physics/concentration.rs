@@ -95,14 +95,15 @@ pub struct ConcentrationPair {
     /// C_i, C_j [kg/m³].
     pub c_i: f64,
     pub c_j: f64,
-    /// D_i, D_j [m²/s].
-    pub d_i: f64,
-    pub d_j: f64,
+    /// D̄_ij = [`harmonic_mean`](D_i, D_j) [m²/s] (a per-phase-pair constant).
+    pub d_bar: f64,
     /// ρ_i, ρ_j [kg/m³].
     pub rho_i: f64,
     pub rho_j: f64,
     /// m_j [kg/m].
     pub m_j: f64,
+    /// V_j = m_j/ρ_j [m²].
+    pub v_j: f64,
     /// F_ij = r_ij·∇_iW_ij/(r_ij² + η²) [1/m²].
     pub f_ij: f64,
     /// v_ij·∇_iW_ij [1/(m² s)].
@@ -118,11 +119,10 @@ pub fn pair_rate(form: ConcentrationForm, q: &ConcentrationPair) -> f64 {
     let c_ij = q.c_i - q.c_j;
     match form {
         ConcentrationForm::Consistent => {
-            let v_j = q.m_j / q.rho_j;
-            v_j * 2.0 * harmonic_mean(q.d_i, q.d_j) * c_ij * q.f_ij / q.norm_ij
+            q.v_j * 2.0 * q.d_bar * c_ij * q.f_ij / q.norm_ij
         }
         ConcentrationForm::Printed => {
-            let diff = q.m_j / (q.rho_i * q.rho_j) * 2.0 * harmonic_mean(q.d_i, q.d_j) * (q.rho_i + q.rho_j) * q.f_ij * c_ij;
+            let diff = q.m_j / (q.rho_i * q.rho_j) * 2.0 * q.d_bar * (q.rho_i + q.rho_j) * q.f_ij * c_ij;
             diff - q.m_j / q.rho_i * q.c_j * q.v_dot_grad
         }
     }
@@ -173,7 +173,7 @@ impl Gaussian {
 mod tests {
     use super::*;
     fn pair(c_i: f64, c_j: f64, rho_i: f64, rho_j: f64) -> ConcentrationPair {
-        ConcentrationPair { c_i, c_j, d_i: 1e-3, d_j: 1e-3, rho_i, rho_j, m_j: rho_j * 1e-4, f_ij: -2.0e4, v_dot_grad: 0.0, norm_ij: 1.0 }
+        ConcentrationPair { c_i, c_j, d_bar: harmonic_mean(1e-3, 1e-3), rho_i, rho_j, m_j: rho_j * 1e-4, v_j: 1e-4, f_ij: -2.0e4, v_dot_grad: 0.0, norm_ij: 1.0 }
     }
     #[test]
     fn printed_is_twice_consistent_in_one_phase() {

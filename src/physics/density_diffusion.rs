@@ -36,10 +36,61 @@ pub fn hydrostatic_density_difference(z_ij: f64, g: f64, k: &PhaseConstants) -> 
     k.rho0 * ((1.0 + k.rho0 * g * z_ij / k.beta).powf(1.0 / k.gamma) - 1.0)
 }
 
+/// Terms of the binomial series used by [`HydrostaticDensity`].
+pub const SERIES_TERMS: usize = 10;
+/// Largest |x| = |ρ_0 g z_ij/β| at which the series replaces `powf` [-]: its
+/// truncation error there is below 1e-17 of the result (a pair at 2h apart in
+/// water at c_0 = 10√(gH) has |x| ≈ 2h/(7·100·H) < 1e-3).
+pub const SERIES_MAX: f64 = 1e-2;
+
+/// The hydrostatic density difference of one phase, ρ_0((1 + x)^{1/γ} − 1) with
+/// x = ρ_0 g z_ij/β, evaluated by its binomial series Σ_k C(1/γ, k) x^k (Horner,
+/// [`SERIES_TERMS`] terms) for |x| ≤ [`SERIES_MAX`] and by `exp_m1(ln_1p(x)/γ)`
+/// beyond: one `powf` per pair was 40 % of a δ-SPH step. Both are accurate to
+/// ~1e-16 relative; [`hydrostatic_density_difference`]'s `(1 + x)^{1/γ} − 1`
+/// loses digits to cancellation (~1e-16/|x| relative: 1e-11 at x = 1e-5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HydrostaticDensity {
+    rho0: f64,
+    /// ρ_0 g/β [1/m].
+    slope: f64,
+    inv_gamma: f64,
+    /// C(1/γ, k + 1), k = 0..SERIES_TERMS.
+    coef: [f64; SERIES_TERMS],
+}
+
+impl HydrostaticDensity {
+    pub fn new(g: f64, k: &PhaseConstants) -> Self {
+        let a = 1.0 / k.gamma;
+        let mut coef = [0.0; SERIES_TERMS];
+        let mut c = 1.0;
+        for (n, slot) in coef.iter_mut().enumerate() {
+            c *= (a - n as f64) / (n as f64 + 1.0);
+            *slot = c;
+        }
+        Self { rho0: k.rho0, slope: k.rho0 * g / k.beta, inv_gamma: a, coef }
+    }
+
+    /// Hydrostatic density of j relative to i [kg/m³]; `z_ij` = z_i − z_j [m].
+    #[inline(always)]
+    pub fn at(&self, z_ij: f64) -> f64 {
+        let x = self.slope * z_ij;
+        if x.abs() <= SERIES_MAX {
+            let mut acc = self.coef[SERIES_TERMS - 1];
+            for &c in self.coef[..SERIES_TERMS - 1].iter().rev() {
+                acc = c + x * acc;
+            }
+            self.rho0 * (x * acc)
+        } else {
+            self.rho0 * (self.inv_gamma * x.ln_1p()).exp_m1()
+        }
+    }
+}
+
 /// dρ_i/dt contribution of one same-phase pair [kg/(m³ s)]; `delta_h_c0` = δ h c_0 [m²/s].
 #[inline(always)]
-pub fn density_diffusion(delta_h_c0: f64, pair: &DiffusionPair, g: f64, k: &PhaseConstants) -> f64 {
-    let psi = pair.rho_ji - hydrostatic_density_difference(pair.z_ij, g, k);
+pub fn density_diffusion(delta_h_c0: f64, pair: &DiffusionPair, hydro: &HydrostaticDensity) -> f64 {
+    let psi = pair.rho_ji - hydro.at(pair.z_ij);
     -2.0 * delta_h_c0 * psi * pair.f * pair.r2 / pair.r2_eta * pair.v_j
 }
 
@@ -62,13 +113,29 @@ mod tests {
         let base = DiffusionPair { rho_ji: rho_j - rho_i, z_ij: zi - zj, f: -5.0e4, r2: 1e-4, r2_eta: 1.01e-4, v_j: 1e-4 };
         let dhc = 0.1 * 0.013 * 20.0;
         let denser = DiffusionPair { rho_ji: base.rho_ji + 1.0, ..base };
-        let unit = density_diffusion(dhc, &denser, g, &k);
+        let unit = density_diffusion(dhc, &denser, &HydrostaticDensity::new(g, &k));
         assert!(unit > 0.0);
         // ρ^H is taken about ρ_0 rather than ρ_i: the hydrostatic pair's residual is
         // second order (p_i Δp/β²), here below 1 % of a 1 kg/m³ excess.
-        assert!(density_diffusion(dhc, &base, g, &k).abs() < 1e-2 * unit);
+        assert!(density_diffusion(dhc, &base, &HydrostaticDensity::new(g, &k)).abs() < 1e-2 * unit);
         // without the correction the same pair would diffuse its ρ_0 g Δz/c_0² = 0.245 kg/m³ hydrostatic jump
         assert!((base.rho_ji - 0.245).abs() < 0.01);
-        assert!(density_diffusion(0.0, &denser, g, &k) == 0.0);
+        assert!(density_diffusion(0.0, &denser, &HydrostaticDensity::new(g, &k)) == 0.0);
+    }
+
+    #[test]
+    fn series_matches_powf_to_round_off() {
+        let air = PhaseConstants { rho0: 1.2, gamma: 1.4, beta: tait_beta(1000.0, 20.0, 7.0), c0: 20.0, nu: 1.5e-5, diffusivity: 0.0 };
+        for k in [water(), air] {
+            let hd = HydrostaticDensity::new(9.81, &k);
+            for &z in &[0.0, 1e-4, -3e-3, 0.026, -0.026, 1.0, -5.0, 40.0] {
+                // accurate reference without the cancellation of (1 + x)^{1/γ} − 1
+                let x = k.rho0 * 9.81 * z / k.beta;
+                let exact = k.rho0 * (x.ln_1p() / k.gamma).exp_m1();
+                let (a, printed) = (hd.at(z), hydrostatic_density_difference(z, 9.81, &k));
+                assert!((a - exact).abs() <= 1e-14 * exact.abs(), "z = {z}: {a} vs {exact}");
+                assert!((printed - exact).abs() <= (1e-15 / x.abs().max(1e-300) + 1e-15) * exact.abs(), "z = {z}: printed {printed}");
+            }
+        }
     }
 }

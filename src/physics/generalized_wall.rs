@@ -202,6 +202,13 @@ impl GeneralizedWalls {
     }
 }
 
+impl crate::memory::HeapBytes for GeneralizedWalls {
+    fn heap_bytes(&self) -> usize {
+        use crate::memory::vec_bytes;
+        vec_bytes(&self.start) + vec_bytes(&self.items) + vec_bytes(&self.fill) + vec_bytes(&self.state)
+    }
+}
+
 /// The fluid particle's side of its wall interactions.
 #[derive(Debug, Clone, Copy)]
 pub struct FluidParticle {

@@ -17,7 +17,7 @@
 //! The capillary time-step limit is `0.25 √(ρ_g h³/(2πσ))`.
 
 use crate::kernel::Wendland;
-use crate::neighbours::NeighbourList;
+use crate::neighbours::{NeighbourList, PairKernel};
 use crate::particles::{Particles, Phase};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -40,6 +40,16 @@ pub struct SurfaceTensionParams {
     /// ρ/ρ̄ keeps the total force and moves it onto the heavy phase). Default false.
     #[serde(default)]
     pub density_scaled: bool,
+}
+
+/// What a neighbour pass reads: the particles, their lists, the lists' kernel
+/// values and the fluid volumes V_j = m_j/ρ_j [m²].
+#[derive(Debug, Clone, Copy)]
+pub struct Pairs<'a> {
+    pub p: &'a Particles,
+    pub nl: &'a NeighbourList,
+    pub kernel: &'a PairKernel,
+    pub volume: &'a [f64],
 }
 
 /// Per-particle interface fields, sized once and reused.
@@ -76,18 +86,32 @@ impl InterfaceFields {
     }
 
     /// Compute colour, normals, filter and curvature for all fluid particles
-    /// (three gather passes over the fluid neighbours).
+    /// (three gather passes over the fluid neighbours), with the particle volumes
+    /// and pair kernel values computed here (allocating; the time loop calls
+    /// [`Self::compute_with`]).
     pub fn compute(&mut self, p: &Particles, nl: &NeighbourList, h: f64, correction: bool) {
+        let mut volume = Vec::new();
+        crate::particles::fluid_volumes(p, &mut volume);
+        let mut kernel = PairKernel::default();
+        kernel.compute(p, nl, h, true);
+        self.compute_with(&Pairs { p, nl, kernel: &kernel, volume: &volume }, h, correction);
+    }
+
+    /// [`Self::compute`] given the pair kernel values (computed with W) and volumes.
+    pub fn compute_with(&mut self, pairs: &Pairs, h: f64, correction: bool) {
+        let Pairs { p, nl, kernel, volume } = *pairs;
         let n = p.n_fluid;
         self.resize(n);
         let w0 = Wendland::w0(h);
-        let vol = |j: usize| p.mass[j] / p.rho[j];
+        let vol = |j: usize| volume[j];
         self.colour.par_iter_mut().enumerate().for_each(|(i, c)| {
             let mut s = vol(i) * colour_of(p.phase[i]) * w0;
-            for &j in nl.fluid(i) {
+            for (&j, &w) in nl.fluid(i).iter().zip(kernel.w(nl, i)) {
+                if w == 0.0 {
+                    continue; // in the list's skin
+                }
                 let j = j as usize;
-                let (dx, dz) = (p.x[i] - p.x[j], p.z[i] - p.z[j]);
-                s += vol(j) * colour_of(p.phase[j]) * Wendland::w((dx * dx + dz * dz).sqrt(), h);
+                s += vol(j) * colour_of(p.phase[j]) * w;
             }
             *c = s;
         });
@@ -98,10 +122,13 @@ impl InterfaceFields {
             .enumerate()
             .for_each(|(i, (nx, nz, nhx, nhz, flag))| {
                 let (mut gx, mut gz) = (0.0, 0.0);
-                for &j in nl.fluid(i) {
+                for (&j, &fk) in nl.fluid(i).iter().zip(kernel.f(nl, i)) {
+                    if fk == 0.0 {
+                        continue;
+                    }
                     let j = j as usize;
                     let (rx, rz) = (p.x[i] - p.x[j], p.z[i] - p.z[j]);
-                    let f = Wendland::grad_factor((rx * rx + rz * rz).sqrt(), h) * vol(j) * (colour[j] - colour[i]);
+                    let f = fk * vol(j) * (colour[j] - colour[i]);
                     gx += f * rx;
                     gz += f * rz;
                 }
@@ -118,16 +145,15 @@ impl InterfaceFields {
                 return;
             }
             let (mut div, mut shep) = (0.0, vol(i) * w0);
-            for &j in nl.fluid(i) {
+            for ((&j, &fk), &w) in nl.fluid(i).iter().zip(kernel.f(nl, i)).zip(kernel.w(nl, i)) {
                 let j = j as usize;
-                if !flag[j] {
+                if !flag[j] || fk == 0.0 {
                     continue;
                 }
                 let (rx, rz) = (p.x[i] - p.x[j], p.z[i] - p.z[j]);
-                let r = (rx * rx + rz * rz).sqrt();
-                let f = Wendland::grad_factor(r, h) * vol(j);
+                let f = fk * vol(j);
                 div += f * ((nhx[j] - nhx[i]) * rx + (nhz[j] - nhz[i]) * rz);
-                shep += vol(j) * Wendland::w(r, h);
+                shep += vol(j) * w;
             }
             *k = if correction { div / shep } else { div };
         });
@@ -140,6 +166,13 @@ impl InterfaceFields {
     pub fn acceleration(&self, i: usize, rho_i: f64, sigma: f64) -> (f64, f64) {
         let f = -sigma / rho_i * self.kappa[i];
         (f * self.nx[i], f * self.nz[i])
+    }
+}
+
+impl crate::memory::HeapBytes for InterfaceFields {
+    fn heap_bytes(&self) -> usize {
+        use crate::memory::vec_bytes;
+        [&self.colour, &self.nx, &self.nz, &self.nhx, &self.nhz, &self.kappa].iter().map(|v| vec_bytes(v)).sum::<usize>() + vec_bytes(&self.flag)
     }
 }
 
