@@ -98,7 +98,8 @@ fn show(v: Option<&Value>) -> String {
 
 /// Particles from a checkpoint are consistent with the case's set-up: the same
 /// count, phases, masses, wall particles and normals (constant through a run),
-/// and every per-particle array of the right length.
+/// and every per-particle array of the right length; its ids a permutation of
+/// the set-up order (the particles are compared in that order).
 fn check_particles(saved: &Particles, initial: &Particles, n_ref: usize) -> std::result::Result<(), String> {
     let n = initial.len();
     if saved.len() != n || saved.n_fluid != initial.n_fluid {
@@ -108,6 +109,13 @@ fn check_particles(saved: &Particles, initial: &Particles, n_ref: usize) -> std:
     if lengths.iter().any(|&l| l != n) || n_ref != saved.n_fluid {
         return Err("per-particle arrays of unequal length".into());
     }
+    // the time loop re-sorts fluid particles by cell: compare in set-up order
+    let mut seen = vec![false; n];
+    let permutation = saved.id.len() == n && saved.id.iter().all(|&i| (i as usize) < n && !std::mem::replace(&mut seen[i as usize], true));
+    if !permutation {
+        return Err("particle ids are not a permutation of the set-up order".into());
+    }
+    let saved = &saved.to_setup_order();
     let nf = initial.n_fluid;
     let constant = saved.phase == initial.phase
         && saved.mass == initial.mass
