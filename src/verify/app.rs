@@ -181,6 +181,7 @@ fn report(studies: &[Study], refs: &RefData, plans: &[RunPlan], results: Vec<Run
         date: report_date(),
         profile: opts.profile,
         command: opts.command.clone(),
+        performance: opts.out.join("performance/performance.md").is_file(),
     };
     let index = opts.out.join("index.html");
     write_atomic(&index, index_html(&prov, &outputs).as_bytes())?;

@@ -20,6 +20,8 @@ pub struct Provenance {
     pub profile: Profile,
     /// How the report was made ("verify --profile quick", "verify merge ...").
     pub command: String,
+    /// Whether `OUT/performance/performance.md` (made by `sph bench --report OUT`) is there.
+    pub performance: bool,
 }
 
 /// HTML-escape text.
@@ -126,6 +128,9 @@ pub fn index_html(p: &Provenance, studies: &[StudyOutput]) -> String {
         }
         s.push_str("</ul>\n");
     }
+    if p.performance {
+        s.push_str("<p>Speed (throughput vs N, speed-up vs threads, the PySPH comparison): <a href=\"performance/performance.md\">performance/performance.md</a>, made by <code>sph bench --report</code>.</p>\n");
+    }
     s.push_str("<p>Studies:</p>\n<ul>\n");
     for st in studies {
         let _ = writeln!(s, "<li><a href=\"#{}\">{}</a></li>", esc(&st.name), esc(&st.title));
@@ -168,6 +173,7 @@ mod tests {
             date: "2024-01-01 00:00 UTC".into(),
             profile: Profile::Quick,
             command: "verify".into(),
+            performance: true,
         };
         let h = index_html(&p, &[st]);
         for t in [
@@ -177,6 +183,7 @@ mod tests {
             "s/results.md",
             "src=\"s/p.svg\"",
             "summary.json",
+            "performance/performance.md",
             "1 of 2 checks fail",
             "m&lt;1&gt;",
             "class=\"fail\"",
