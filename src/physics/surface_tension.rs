@@ -266,13 +266,20 @@ mod tests {
         }
     }
 
-    #[test]
-    fn symmetric_drop_feels_no_net_force() {
+    /// A drop R = 0.03 m on a Δx = 0.002 m lattice (R/Δx = 15), h = 1.3Δx, with
+    /// its interface fields (no curvature correction).
+    fn drop_with_fields() -> (Particles, InterfaceFields) {
         let dx = 0.002;
         let h = 1.3 * dx;
         let r = 0.03;
         let p = drop(r, dx, r + 6.0 * h);
         let f = fields(&p, h, false);
+        (p, f)
+    }
+
+    #[test]
+    fn symmetric_drop_feels_no_net_force() {
+        let (p, f) = drop_with_fields();
         let sigma = 0.072;
         let (mut fx, mut fz, mut scale) = (0.0, 0.0, 0.0);
         for i in 0..p.n_fluid {
@@ -290,11 +297,7 @@ mod tests {
 
     #[test]
     fn density_scaled_csf_moves_the_pull_onto_the_water_and_strengthens_it_by_a_fifth() {
-        let dx = 0.002;
-        let h = 1.3 * dx;
-        let r = 0.03;
-        let p = drop(r, dx, r + 6.0 * h);
-        let f = fields(&p, h, false);
+        let (p, f) = drop_with_fields();
         let sigma = 0.072;
         let rho_mean = 0.5 * (1000.0 + 1.2);
         // inward pull on the right half [N/m], plain and scaled; and the air's share
