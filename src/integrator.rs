@@ -13,9 +13,10 @@
 
 use crate::neighbours::reorder::CellOrder;
 use crate::neighbours::{NeighbourList, NeighbourState, PairKernel};
-use crate::params::{SolverParams, WallModel};
+use crate::params::{ShepardForm, SolverParams, WallModel};
 use crate::particles::{fluid_volumes, Particles, ReorderScratch};
 use crate::physics::generalized_wall::GeneralizedWalls;
+use crate::physics::conservative_shepard::conservative_shepard_filter;
 use crate::physics::shepard::shepard_filter;
 use crate::physics::surface_tension::{InterfaceFields, Pairs};
 use crate::rates::{concentration_norms, evaluate_with, needs_kernel_values, sound_speeds, update_pressure, AuxFields, Rate};
@@ -184,7 +185,10 @@ impl Integrator {
             if conc {
                 self.rho0.copy_from_slice(&p.rho[..n]);
             }
-            shepard_filter(p, &self.nl, params.h, &mut self.scratch);
+            match params.shepard_form {
+                ShepardForm::Shepard => shepard_filter(p, &self.nl, params.h, &mut self.scratch),
+                ShepardForm::Conservative => conservative_shepard_filter(p, &self.nl, params.h, &mut self.scratch),
+            }
             if conc {
                 // keep each particle's solute C_i m_i/ρ_i: C/ρ is unchanged by the filter
                 let (rho, rho0) = (&p.rho, &self.rho0);

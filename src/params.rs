@@ -47,6 +47,20 @@ pub enum ContinuityForm {
     Volume,
 }
 
+/// Form of the density filter applied every `shepard_period` steps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ShepardForm {
+    /// Per-phase Shepard filter ρ_i ← Σ_j m_j W_ij / Σ_j (m_j/ρ_j) W_ij, as in
+    /// SPHysics and the paper (default; `physics::shepard`).
+    #[default]
+    Shepard,
+    /// Volume-conserving form (not in the paper): the volumes smoothed with
+    /// symmetric weights W_ij/max(S_i, S_j), so that each phase's Σ m/ρ is
+    /// unchanged (`physics::conservative_shepard`).
+    Conservative,
+}
+
 /// Tangential weighting P(ξ) of the repulsive wall force (FORMULATION §2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -100,6 +114,9 @@ pub struct SolverParams {
     pub chi: f64,
     /// Shepard filter period N [steps]; 0 disables. Default 30.
     pub shepard_period: u32,
+    /// Filter form. Default `Shepard`; absent in a run.json written before it existed.
+    #[serde(default)]
+    pub shepard_form: ShepardForm,
     /// Gravity magnitude g [m/s²], acting along −z. Default 9.81.
     pub gravity: f64,
     /// Viscosity formulation. Default Cleary.

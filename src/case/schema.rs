@@ -241,6 +241,11 @@ pub struct Numerics {
     /// Shepard filter period [steps], 0 = off. Default 30.
     #[serde(default = "d_shepard")]
     pub shepard_period: u32,
+    /// "shepard" (default: the per-phase Shepard filter of SPHysics and the paper)
+    /// or "conservative" (volume-conserving form, not in the paper: each phase's
+    /// Σ m/ρ unchanged by the filter).
+    #[serde(default)]
+    pub shepard_form: crate::params::ShepardForm,
     /// Gravity g [m/s²] along −z. Default 9.81.
     #[serde(default = "d_gravity")]
     pub gravity: f64,

@@ -162,6 +162,7 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
         cfl: n.cfl,
         chi: n.chi,
         shepard_period: n.shepard_period,
+        shepard_form: n.shepard_form,
         gravity: g,
         viscosity: n.viscosity,
         alpha: n.alpha,

@@ -303,6 +303,7 @@ mod tests {
             cfl: 0.2,
             chi: 0.08,
             shepard_period: 30,
+            shepard_form: Default::default(),
             gravity: G,
             viscosity: ViscosityForm::Cleary,
             alpha: 0.0,

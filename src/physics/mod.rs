@@ -3,6 +3,7 @@
 //! small inline functions; `crate::rates` fuses them into one gather pass.
 
 pub mod concentration;
+pub mod conservative_shepard;
 pub mod continuity;
 pub mod density_diffusion;
 pub mod eos;

@@ -80,7 +80,7 @@ fn status_word(r: &RunResult) -> &'static str {
 
 /// Sweep coordinates that no parameter column already shows.
 fn extra_coords(r: &RunResult) -> Vec<(String, String)> {
-    const SHOWN: [&str; 10] = [
+    const SHOWN: [&str; 11] = [
         "numerics.dx",
         "numerics.sigma",
         "numerics.curvature_correction",
@@ -90,6 +90,7 @@ fn extra_coords(r: &RunResult) -> Vec<(String, String)> {
         "numerics.alpha",
         "numerics.xsph",
         "numerics.shepard_period",
+        "numerics.shepard_form",
         "numerics.h_factor",
     ];
     r.coords

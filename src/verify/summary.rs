@@ -50,6 +50,7 @@ pub fn param_pairs(s: &RunSummary) -> Vec<(String, String)> {
         ("delta [-]".into(), format!("{}", p.delta)),
         ("xsph [-]".into(), format!("{}", p.xsph)),
         ("shepard_period [steps]".into(), format!("{}", p.shepard_period)),
+        ("shepard_form".into(), enum_name(&p.shepard_form)),
         ("cfl [-]".into(), format!("{}", p.cfl)),
         ("g [m/s^2]".into(), format!("{}", p.gravity)),
         ("sigma [N/m]".into(), format!("{}", p.surface_tension.sigma)),
