@@ -8,7 +8,14 @@
 //! - mean error (26): `err = (1/n) Σ |Z*_i − Z_i| · 100 %` (Table 1);
 //! - relative error: `(1/n') Σ |Z*_i − Z_i| / Z*_i · 100 %` (Table 2), over the n'
 //!   water particles with Z*_i > 0 (those above the still-water level are counted
-//!   in `excluded_above_level` and left out; nothing else is excluded).
+//!   in `excluded_above_level` and left out; nothing else is excluded);
+//! - air-referenced mean error (not in the paper): (26) against the hydrostatic
+//!   column shifted by the air's mean excess pressure, `Z*_i + (p̄_air − p̄*_air)
+//!   /(ρ_0,w g L)`, p̄*_air the mean hydrostatic pressure at the air particles. A
+//!   closed tank has no pressure datum of its own: a small change of the air's
+//!   volume Σ m/ρ (the discrete continuity equation does not conserve it) moves
+//!   the pressure level of the whole tank, and this error is what remains of (26)
+//!   once that level is taken from the air rather than from P = 0 at the lid.
 
 use crate::particles::{Particles, Phase};
 
@@ -84,6 +91,41 @@ pub fn hydrostatic_errors(p: &Particles, col: &HydrostaticColumn) -> Hydrostatic
     }
 }
 
+/// Mean error (26) [%] against the hydrostatic column shifted by the air's mean
+/// excess pressure p̄_air − p̄*_air (see the module doc); NaN without water or air.
+pub fn air_referenced_mean_error(p: &Particles, col: &HydrostaticColumn) -> f64 {
+    let (mut excess, mut n_air) = (0.0, 0usize);
+    for i in 0..p.n_fluid {
+        if p.phase[i] == Phase::Air {
+            excess += p.p[i] - col.pressure(p.z[i]);
+            n_air += 1;
+        }
+    }
+    if n_air == 0 {
+        return f64::NAN;
+    }
+    let shift = excess / n_air as f64 / (col.rho_water * col.g) / col.length;
+    let (mut sum, mut n) = (0.0, 0usize);
+    for i in 0..p.n_fluid {
+        if p.phase[i] == Phase::Water {
+            sum += (col.head(p.z[i]) + shift - p.p[i] / (col.rho_water * col.g) / col.length).abs();
+            n += 1;
+        }
+    }
+    if n == 0 {
+        f64::NAN
+    } else {
+        100.0 * sum / n as f64
+    }
+}
+
+/// Σ 1/ρ_i [m³/kg] over the fluid particles of one phase. Every particle of a
+/// phase has the same mass ρ_0Δx² (set-up), so the ratio of this sum at two times
+/// is that of the phase's volume Σ m/ρ (and frames, which carry no mass, give it).
+pub fn specific_volume_sum(p: &Particles, ph: Phase) -> f64 {
+    (0..p.n_fluid).filter(|&i| p.phase[i] == ph).map(|i| 1.0 / p.rho[i]).sum()
+}
+
 /// One sample of the centreline profile.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ProfilePoint {
@@ -145,6 +187,27 @@ mod tests {
         assert!((e.mean_error_percent - 2.0).abs() < 1e-9);
         let expect_rel = 100.0 * 0.5 * (0.01 / col.head(0.25) + 0.03 / col.head(0.45));
         assert!((e.relative_error_percent - expect_rel).abs() < 1e-9);
+    }
+
+    #[test]
+    fn air_referenced_error_removes_a_uniform_offset_only() {
+        let col = column();
+        let mut p = Particles::default();
+        p.push_fluid(0.5, 0.25, 1000.0, 1.0, Phase::Water);
+        p.push_fluid(0.5, 0.45, 1000.0, 1.0, Phase::Water);
+        p.push_fluid(0.5, 0.7, 1.2, 1.0, Phase::Air);
+        p.push_fluid(0.5, 0.9, 1.2, 1.0, Phase::Air);
+        // the whole tank 300 Pa above hydrostatic: (26) sees it, the air-referenced error does not
+        for i in 0..p.n_fluid {
+            p.p[i] = col.pressure(p.z[i]) + 300.0;
+        }
+        let e = hydrostatic_errors(&p, &col);
+        assert!((e.mean_error_percent - 100.0 * 300.0 / 9810.0).abs() < 1e-9);
+        assert!(air_referenced_mean_error(&p, &col) < 1e-12);
+        // a water-only error of 0.01 head on top of it is still measured
+        p.p[0] += 0.01 * 1000.0 * 9.81;
+        assert!((air_referenced_mean_error(&p, &col) - 0.5).abs() < 1e-9);
+        assert!((specific_volume_sum(&p, Phase::Air) - 2.0 / 1.2).abs() < 1e-12);
     }
 
     #[test]

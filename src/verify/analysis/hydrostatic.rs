@@ -7,7 +7,7 @@
 use super::{Measured, MetricInfo, ProfileData, ProfilePoint};
 use crate::case::{build, Case};
 use crate::error::{Result, SphError};
-use crate::metrics::hydrostatic::{centreline_profile, hydrostatic_errors, HydrostaticColumn};
+use crate::metrics::hydrostatic::{air_referenced_mean_error, centreline_profile, hydrostatic_errors, specific_volume_sum, HydrostaticColumn};
 use crate::output::RunSummary;
 use crate::particles::{Particles, Phase};
 use std::collections::BTreeMap;
@@ -49,6 +49,16 @@ pub const METRICS: &[MetricInfo] = &[
         name: "air_pressure_mean",
         unit: "Pa",
         about: "mean pressure of the air particles at the last frame (hydrostatic: ρ_air g × half the air's height, a few Pa)",
+    },
+    MetricInfo {
+        name: "mean_error_26_air_referenced",
+        unit: "%",
+        about: "mean error (26) against the hydrostatic column shifted by the air's mean excess pressure (the closed tank's pressure level taken from the air, not from P = 0 at the lid), at the last frame",
+    },
+    MetricInfo {
+        name: "air_volume_change",
+        unit: "-",
+        about: "the air's Σ m/ρ at the last frame over that at the first, minus 1 (with the Tait EOS this fixes the air's mean pressure: −0.1 % ≈ +100 Pa)",
     },
     MetricInfo {
         name: "max_speed_end",
@@ -109,6 +119,16 @@ pub const SERIES: &[MetricInfo] = &[
         unit: "Pa",
         about: "mean pressure of the air particles per frame (hydrostatic: a few Pa; a rise offsets the whole water column)",
     },
+    MetricInfo {
+        name: "mean_error_26_air_referenced",
+        unit: "%",
+        about: "mean error (26) per frame against the column shifted by the air's mean excess pressure",
+    },
+    MetricInfo {
+        name: "air_volume_change",
+        unit: "-",
+        about: "the air's Σ m/ρ per frame over that at the first frame, minus 1",
+    },
 ];
 
 /// Scales for bounds.
@@ -131,7 +151,7 @@ pub const SCALES: &[MetricInfo] = &[
 ];
 
 /// Definitions, for the report.
-pub const METHOD: &str = "For each water particle i, Z_i = p_i/(ρ_0,w g a) is its pressure head and Z*_i the hydrostatic head at its height (the air column above the still-water level included, P = 0 at the top of the air), both divided by the tank height a. Mean error (26): (1/n) Σ|Z*_i − Z_i| · 100 % over all n water particles, none excluded. Relative error (Table 2): (1/n') Σ|Z*_i − Z_i|/Z*_i · 100 % over the n' water particles below the still-water level (those at or above it are counted in `relative_error_excluded`). Values at the last frame written; a run that stopped early is measured at its last good state. The pressure profile samples fluid particles within Δx of the tank's vertical centreline.";
+pub const METHOD: &str = "For each water particle i, Z_i = p_i/(ρ_0,w g a) is its pressure head and Z*_i the hydrostatic head at its height (the air column above the still-water level included, P = 0 at the top of the air), both divided by the tank height a. Mean error (26): (1/n) Σ|Z*_i − Z_i| · 100 % over all n water particles, none excluded. Air-referenced mean error (beyond the paper): the same against Z*_i + (p̄_air − p̄*_air)/(ρ_0,w g a), p̄_air the air particles' mean pressure and p̄*_air the mean hydrostatic pressure at their heights (a closed tank's pressure level is set by its air's volume, which the discrete continuity equation does not conserve). Air volume change: Σ m/ρ of the air at a frame over that at the first frame, minus 1. Relative error (Table 2): (1/n') Σ|Z*_i − Z_i|/Z*_i · 100 % over the n' water particles below the still-water level (those at or above it are counted in `relative_error_excluded`). Values at the last frame written; a run that stopped early is measured at its last good state. The pressure profile samples fluid particles within Δx of the tank's vertical centreline.";
 
 /// The hydrostatic column of a still-water case: level = top of the water lattice,
 /// top = top of the fluid lattice, a = top − bottom of the water lattice (the
@@ -235,6 +255,8 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let col = column_of(case, &dir.join("run.json").display().to_string())?;
     let mut t = Vec::with_capacity(summary.frames);
     let (mut mean, mut rel, mut p_air) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut mean_air_ref, mut dv_air) = (Vec::new(), Vec::new());
+    let mut v_air_first = None;
     let mut last = None;
     for frame in super::frames(dir, case, summary) {
         let (tk, p) = frame?;
@@ -243,6 +265,10 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         mean.push(e.mean_error_percent);
         rel.push(e.relative_error_percent);
         p_air.push(mean_pressure_of(&p, Phase::Air));
+        mean_air_ref.push(air_referenced_mean_error(&p, &col));
+        let v_air = specific_volume_sum(&p, Phase::Air);
+        let v0 = *v_air_first.get_or_insert(v_air);
+        dv_air.push(v_air / v0 - 1.0);
         last = Some((p, e));
     }
     let (p, e) = last.ok_or_else(|| SphError::input(dir.display().to_string(), "frames", "the run wrote no frame"))?;
@@ -256,6 +282,8 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         ("relative_error_excluded", e.excluded_above_level as f64),
         ("n_water", e.n_water as f64),
         ("air_pressure_mean", mean_pressure_of(&p, Phase::Air)),
+        ("mean_error_26_air_referenced", mean_air_ref.last().copied().unwrap_or(f64::NAN)),
+        ("air_volume_change", dv_air.last().copied().unwrap_or(f64::NAN)),
         ("max_speed_end", p.max_fluid_speed()),
         ("max_speed_water_end", max_speed_of(&p, Phase::Water)),
         ("max_speed_air_end", max_speed_of(&p, Phase::Air)),
@@ -276,6 +304,8 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     series.columns.insert("mean_error_26".into(), mean);
     series.columns.insert("relative_error".into(), rel);
     series.columns.insert("air_pressure_mean".into(), p_air);
+    series.columns.insert("mean_error_26_air_referenced".into(), mean_air_ref);
+    series.columns.insert("air_volume_change".into(), dv_air);
     Ok(Measured {
         metrics,
         scales,
