@@ -1,6 +1,7 @@
 //! Variable time step (FORMULATION §1, after SPHysics / Monaghan 1989):
 //! `Δt = min( C_cfl · min_i( h/(c_i + max_j h|v_ij·r_ij|/(r²+η²)), √(h/|a_i|) ),
-//!            0.125 h²/ν_max )`.
+//!            C_ν h²/ν_max )`, C_ν = 0.1 (FORMULATION's 0.125 is above the
+//!            stability limit of this viscous operator: see [`VISCOUS_LIMIT`]),
 //! plus the capillary limit 0.25√(ρ_g h³/(2πσ)) with surface tension on and the
 //! diffusive limit 0.125 h²/D_max with a diffusing solute. With fixed particles
 //! (`concentration.fixed_particles`) only the diffusive limit applies.
@@ -13,8 +14,20 @@ use crate::physics::surface_tension::capillary_time_step;
 use crate::rates::Rate;
 use rayon::prelude::*;
 
-/// Viscous-diffusion coefficient of the Δt limit 0.125 h²/ν.
-pub const VISCOUS_LIMIT: f64 = 0.125;
+/// Viscous-diffusion coefficient C_ν of the Δt limit C_ν h²/ν.
+///
+/// FORMULATION §1 gives 0.125 (Morris et al. 1997), but that is above the
+/// stability limit of this code's viscous operator: on a lattice the Cleary /
+/// Morris term with the Wendland C2 kernel has its most negative eigenvalue at
+/// −17.1 ν/h² for h = 1.3Δx (−13.3, −16.4, −17.5, −16.7, −16.1 at h/Δx = 1.0,
+/// 1.2, 1.5, 2.0, 3.0), and the predictor–corrector, like forward Euler, is stable
+/// on the negative real axis for λΔt ≤ 2: Δt ≤ 0.117 h²/ν at h = 1.3Δx. With
+/// 0.125 a viscous-limited run grows a step-to-step (odd–even) velocity
+/// oscillation from nothing (a viscous Laplace drop at rest reached 0.2 m/s);
+/// 0.1 keeps a margin of 12 % or more over h/Δx ∈ [1, 3]. The limit binds only
+/// in very viscous runs (for water and air at Δx ≥ 1 mm it is ≥ 0.1 s), so the
+/// paper's cases are unaffected. Test: `tests/physics.rs`.
+pub const VISCOUS_LIMIT: f64 = 0.1;
 
 /// Which limit set Δt.
 #[derive(Debug, Clone, Copy, PartialEq)]

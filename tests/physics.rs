@@ -199,3 +199,68 @@ fn coarse_still_water_stays_in_its_tank() {
     assert_eq!(e.n_water, 200);
     assert!(e.mean_error_percent < 8.5, "mean error (26) {}%", e.mean_error_percent);
 }
+
+/// A very viscous water square at rest (no gravity, no walls): the viscous limit
+/// sets Δt.
+const VISCOUS_SQUARE: &str = r#"
+[case]
+name = "viscous_square"
+[domain]
+x_min = -1.0
+x_max = 1.2
+z_min = -1.0
+z_max = 1.2
+[phases.water]
+rho0 = 1000.0
+gamma = 7.0
+nu = 1.0
+c0 = 1.0
+[phases.air]
+rho0 = 1.2
+gamma = 1.4
+nu = 1.0
+[[fluid]]
+phase = "water"
+shape = "rectangle"
+x_min = 0.0
+x_max = 0.2
+z_min = 0.0
+z_max = 0.2
+[numerics]
+dx = 0.01
+gravity = 0.0
+chi = 0.0
+shepard_period = 0
+[time]
+end = 1.0
+output_interval = 1.0
+"#;
+
+#[test]
+fn viscous_time_step_limit_damps_the_odd_even_mode() {
+    let c = parse_case(VISCOUS_SQUARE, "viscous_square.toml", &[]).unwrap();
+    let s = build(&c, "viscous_square.toml").unwrap();
+    let (mut p, params) = (s.particles, s.params);
+    // the stiffest mode of the viscous operator: a checkerboard of ±u, 1 mm/s
+    let amp = 1e-3;
+    for i in 0..p.n_fluid {
+        let (ix, iz) = ((p.x[i] / params.dx).floor() as i64, (p.z[i] / params.dx).floor() as i64);
+        let sign = if (ix + iz) % 2 == 0 { 1.0 } else { -1.0 };
+        p.vx[i] = sign * amp;
+    }
+    let energy = |p: &Particles| (0..p.n_fluid).map(|i| p.mass[i] * (p.vx[i] * p.vx[i] + p.vz[i] * p.vz[i])).sum::<f64>();
+    let e0 = energy(&p);
+    let mut integ = Integrator::new(&p, &params);
+    let mut viscous_limited = 0;
+    for _ in 0..200 {
+        let ts = integ.advance(&mut p, &params, f64::INFINITY);
+        if ts.dt == ts.dt_visc {
+            viscous_limited += 1;
+        }
+    }
+    assert_eq!(viscous_limited, 200, "every step at the viscous limit");
+    // explicit viscous diffusion damps every mode when Δt is below 2/|λ_min|; at
+    // FORMULATION's 0.125 h²/ν the checkerboard grows ~15 % a step (×1e12 here)
+    let e = energy(&p);
+    assert!(e < 1e-3 * e0, "kinetic energy {e:e} from {e0:e}: the viscous step is unstable");
+}

@@ -150,8 +150,8 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
         format!("{} must be in [0, {MAX_JITTER}) (a fraction of Δx)", n.lattice_jitter)
     })?;
     validate_concentration(c, file)?;
-    check(c.phases.water.rho0 > c.phases.air.rho0, file, "phases.air.rho0", || {
-        format!("{} must be below phases.water.rho0 = {} (the liquid is the denser phase)", c.phases.air.rho0, c.phases.water.rho0)
+    check(c.phases.water.rho0 >= c.phases.air.rho0, file, "phases.air.rho0", || {
+        format!("{} must not exceed phases.water.rho0 = {} (the liquid is not the lighter phase; equal densities are allowed)", c.phases.air.rho0, c.phases.water.rho0)
     })?;
     check(!c.fluid.is_empty(), file, "fluid", || "at least one [[fluid]] block is required".into())?;
     check(c.fluid.len() <= MAX_FLUID_BLOCKS, file, "fluid", || format!("{} blocks, more than the {MAX_FLUID_BLOCKS} allowed", c.fluid.len()))?;
