@@ -183,3 +183,13 @@ fn sph_binary_exit_codes() {
     let out = std::process::Command::new(exe).args(["frobnicate"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn air_denser_than_water_and_unknown_filter_form() {
+    assert_names(&err(BASE, &["phases.air.rho0=1500"]), "phases.air.rho0", &["must not exceed", "1000"]);
+    // equal densities are allowed (the Laplace test at density ratio 1)
+    let c = parse_case(BASE, "case.toml", &["phases.air.rho0=1000".to_string()]).unwrap();
+    assert!(build(&c, "case.toml").is_ok());
+    let e = err(&BASE.replace("dx = 0.05", "dx = 0.05\nshepard_form = \"mls\""), &[]);
+    assert_names(&e, "numerics.shepard_form", &["unknown variant `mls`", "shepard", "conservative"]);
+}
