@@ -6,6 +6,7 @@
 
 use super::criteria;
 use super::machine::Machine;
+use super::timing::{MIN_SECONDS, MIN_STEPS, WARMUP_STEPS, WINDOWS};
 use super::BenchRow;
 use crate::error::{Result, SphError};
 use crate::output::write_atomic;
@@ -128,6 +129,15 @@ fn pysph_text(rows: &[BenchRow]) -> String {
     s
 }
 
+/// How the rows were timed (`super::timing`).
+fn timing_text() -> String {
+    format!(
+        "Timing: per thread count {WARMUP_STEPS} untimed steps, then {WINDOWS} windows of at least {MIN_STEPS} steps and \
+         {MIN_SECONDS} s each, the thread counts' windows interleaved (1, 2, 1, 2, …) so that a disturbance of the \
+         machine falls on both alike; the fastest window of each thread count is reported (set-up not timed).\n\n"
+    )
+}
+
 fn markdown(r: &Report) -> String {
     let m = r.machine;
     let mut s = format!(
@@ -143,9 +153,9 @@ fn markdown(r: &Report) -> String {
          particle visiting one neighbour within 2h in one neighbour pass; per rate evaluation the passes are colour, \
          normal, curvature (interface pairs only), the concentration normalisation and the fused force pass (fluid \
          and wall pairs); two evaluations per step, plus the Shepard filter every 30 steps (`src/bench/count.rs`). \
-         Memory: heap held per particle (fluid and wall). Timing: 3 untimed steps, then 3 windows of at least \
-         5 steps and 2 s each, the fastest reported (set-up not timed).\n\n",
+         Memory: heap held per particle (fluid and wall). ",
     );
+    s.push_str(&timing_text());
     s.push_str(&md_table(r.rows));
     s.push_str("\n## Criteria (issue 7)\n\n| criterion | measured | verdict |\n|---|---|---|\n");
     for v in criteria::all(r.rows) {
@@ -237,6 +247,7 @@ mod tests {
         write(&dir, &Report { machine: &m, rows: &rows, pysph: &pysph }).unwrap();
         let md = std::fs::read_to_string(dir.join("performance/performance.md")).unwrap();
         assert!(md.contains("PySPH 1.0b2") && md.contains("cpu") && md.contains("| 40000 | 2 |"));
+        assert!(md.contains(&format!("then {WINDOWS} windows")) && md.contains("interleaved"));
         let csv = std::fs::read_to_string(dir.join("performance/performance.csv")).unwrap();
         assert_eq!(csv.lines().count(), 6);
         assert!(csv.starts_with("case,dx [m],particles [-]"));

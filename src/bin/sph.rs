@@ -78,7 +78,8 @@ enum Cmd {
         #[arg(long)]
         json: bool,
         /// Time exactly this many steps per measurement (for profiling; default:
-        /// 3 windows of at least 5 steps and 2 s, the fastest reported).
+        /// per thread count 5 windows of at least 5 steps and 2 s, interleaved
+        /// across the thread counts, the fastest reported).
         #[arg(long)]
         steps: Option<usize>,
     },
@@ -125,18 +126,16 @@ fn bench(a: &BenchArgs) -> Result<(), SphError> {
     let mut rows = Vec::new();
     for &n in &a.particles {
         if let Some(n) = n {
-            twophase_sph::bench::check_memory(n)?;
+            twophase_sph::bench::check_memory(n, a.threads.len())?;
         }
-        for &t in &a.threads {
-            let r = measure(&BenchSpec { case: &a.case, particles: n, threads: t, steps: a.steps })?;
+        for r in measure(&BenchSpec { case: &a.case, particles: n, threads: &a.threads, steps: a.steps })? {
             print_row(&r, a.json);
             rows.push(r);
         }
     }
     let mut pysph = Vec::new();
     if let Some(case) = &a.pysph_case {
-        for &t in &a.threads {
-            let r = measure(&BenchSpec { case, particles: None, threads: t, steps: a.steps })?;
+        for r in measure(&BenchSpec { case, particles: None, threads: &a.threads, steps: a.steps })? {
             print_row(&r, a.json);
             pysph.push(r);
         }
