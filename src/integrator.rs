@@ -17,6 +17,7 @@ use crate::params::{ShepardForm, SolverParams, WallModel};
 use crate::particles::{fluid_volumes, Particles, ReorderScratch};
 use crate::physics::generalized_wall::GeneralizedWalls;
 use crate::physics::conservative_shepard::conservative_shepard_filter;
+use crate::physics::eos::tait_pressure;
 use crate::physics::shepard::shepard_filter;
 use crate::physics::surface_tension::{InterfaceFields, Pairs};
 use crate::rates::{concentration_norms, evaluate_with, needs_kernel_values, sound_speeds, update_pressure, AuxFields, Rate};
@@ -201,18 +202,10 @@ impl Integrator {
         let half = 0.5 * dt;
         let conc = params.concentration.active;
         // predictor (saving φ^n on the way)
-        self.save_and_stage(p, half);
-        if conc {
-            self.conc0.copy_from_slice(&p.conc[..n]);
-            self.step_concentration(p, half);
-        }
+        self.save_and_stage(p, half, conc);
         self.eval(p, params);
-        // corrector and final: φ^{n+1} = φ^n + Δt·rate(φ^{n+½})
-        self.stage(p, dt);
-        if conc {
-            self.step_concentration(p, dt);
-        }
-        update_pressure(p, params);
+        // corrector and final: φ^{n+1} = φ^n + Δt·rate(φ^{n+½}), with the pressures
+        self.stage(p, dt, conc, params);
         self.t += dt;
         self.step += 1;
         ts
@@ -234,33 +227,44 @@ impl Integrator {
     }
 
     /// φ ← φ^n + s·rate(φ) for r, v, ρ (the positions with the current
-    /// velocity plus XSPH, taken before v is updated).
-    fn stage(&mut self, p: &mut Particles, s: f64) {
+    /// velocity plus XSPH, taken before v is updated) and, with `conc`, C; then
+    /// the pressures p(ρ) (the final stage: one pass over the particles).
+    fn stage(&mut self, p: &mut Particles, s: f64, conc: bool, params: &SolverParams) {
         let n = p.n_fluid;
         let state = (&mut p.x[..n], &mut p.z[..n], &mut p.vx[..n], &mut p.vz[..n], &mut p.rho[..n]);
         let saved = (&self.x0[..], &self.z0[..], &self.vx0[..], &self.vz0[..], &self.rho0[..]);
-        (state, saved, &self.rates[..]).into_par_iter().for_each(|((x, z, vx, vz, rho), (x0, z0, vx0, vz0, rho0), r)| {
+        let fields = (&mut p.conc[..n], &self.conc0[..], &mut p.p[..n], &p.phase[..n]);
+        (state, saved, fields, &self.rates[..]).into_par_iter().for_each(|((x, z, vx, vz, rho), (x0, z0, vx0, vz0, rho0), (c, c0, pr, ph), r)| {
             *x = x0 + s * (*vx + r.xsph_vx);
             *z = z0 + s * (*vz + r.xsph_vz);
             *vx = vx0 + s * r.ax;
             *vz = vz0 + s * r.az;
             *rho = rho0 + s * r.drho;
+            if conc {
+                *c = c0 + s * r.dconc;
+            }
+            *pr = tait_pressure(*rho, &params.phases[ph.fluid_index()]);
         });
     }
 
-    /// Save φ^n of r, v, ρ, then [`Self::stage`] (the predictor: v = v^n, so the
-    /// positions advance with v^n).
-    fn save_and_stage(&mut self, p: &mut Particles, s: f64) {
+    /// Save φ^n of r, v, ρ (and, with `conc`, C), then advance them as
+    /// [`Self::stage`] does, pressures aside (the predictor: v = v^n, so the
+    /// positions advance with v^n; the next evaluation updates the pressures).
+    fn save_and_stage(&mut self, p: &mut Particles, s: f64, conc: bool) {
         let n = p.n_fluid;
         let state = (&mut p.x[..n], &mut p.z[..n], &mut p.vx[..n], &mut p.vz[..n], &mut p.rho[..n]);
         let saved = (&mut self.x0[..], &mut self.z0[..], &mut self.vx0[..], &mut self.vz0[..], &mut self.rho0[..]);
-        (state, saved, &self.rates[..]).into_par_iter().for_each(|((x, z, vx, vz, rho), (x0, z0, vx0, vz0, rho0), r)| {
+        (state, saved, (&mut p.conc[..n], &mut self.conc0[..]), &self.rates[..]).into_par_iter().for_each(|((x, z, vx, vz, rho), (x0, z0, vx0, vz0, rho0), (c, c0), r)| {
             (*x0, *z0, *vx0, *vz0, *rho0) = (*x, *z, *vx, *vz, *rho);
             *x = *x0 + s * (*vx0 + r.xsph_vx);
             *z = *z0 + s * (*vz0 + r.xsph_vz);
             *vx = *vx0 + s * r.ax;
             *vz = *vz0 + s * r.az;
             *rho = *rho0 + s * r.drho;
+            if conc {
+                *c0 = *c;
+                *c = *c0 + s * r.dconc;
+            }
         });
     }
 
