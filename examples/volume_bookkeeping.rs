@@ -10,9 +10,8 @@
 //! e.g. verification/cases/still_water.toml numerics.dx=0.05 numerics.wall_model=adami
 use twophase_sph::case::{build, load_case};
 use twophase_sph::integrator::Integrator;
-use twophase_sph::params::ShepardForm;
 use twophase_sph::particles::{Particles, Phase};
-use twophase_sph::physics::{conservative_shepard::conservative_shepard_filter, shepard::shepard_filter};
+use twophase_sph::physics::shepard::density_filter;
 
 const REGIONS: [&str; 6] = ["interior", "wall", "interface", "wall+interface", "after-filter step", "filter itself"];
 /// Booking interval [s].
@@ -60,10 +59,7 @@ fn main() {
         if period > 0 && integ.step > 0 && integ.step % period == 0 {
             let before = [total(&p, Phase::Water), total(&p, Phase::Air)];
             integ.nl.update(&p);
-            match params.shepard_form {
-                ShepardForm::Shepard => shepard_filter(&mut p, &integ.nl, params.h, &mut scratch),
-                ShepardForm::Conservative => conservative_shepard_filter(&mut p, &integ.nl, params.h, &mut scratch),
-            }
+            density_filter(params.shepard_form, &mut p, &integ.nl, params.h, &mut scratch);
             book[0][5] += total(&p, Phase::Water) - before[0];
             book[1][5] += total(&p, Phase::Air) - before[1];
             after_filter = true;

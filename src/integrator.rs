@@ -6,19 +6,19 @@
 //! unchanged by it. With `concentration.fixed_particles` only C is advanced (no Shepard filter,
 //! positions, velocities and densities untouched).
 //! Two rate evaluations per step. Δt comes from the rates at φ^n
-//! ([`crate::timestep`]). The per-phase Shepard filter runs at the start of every
+//! ([`crate::timestep`]). The per-phase density filter (`numerics.shepard_form`:
+//! the Shepard filter or its volume-conserving form) runs at the start of every
 //! N-th step. Every [`REORDER_BUILDS`] neighbour-list rebuilds the fluid
 //! particles are re-sorted by cell (deterministically) so that neighbours stay
 //! near in memory. All buffers are sized once; a step does not allocate.
 
 use crate::neighbours::reorder::CellOrder;
 use crate::neighbours::{NeighbourList, NeighbourState, PairKernel};
-use crate::params::{ShepardForm, SolverParams, WallModel};
+use crate::params::{SolverParams, WallModel};
 use crate::particles::{fluid_volumes, Particles, ReorderScratch};
 use crate::physics::generalized_wall::GeneralizedWalls;
-use crate::physics::conservative_shepard::conservative_shepard_filter;
 use crate::physics::eos::tait_pressure;
-use crate::physics::shepard::shepard_filter;
+use crate::physics::shepard::density_filter;
 use crate::physics::surface_tension::{InterfaceFields, Pairs};
 use crate::rates::{concentration_norms, evaluate_with, needs_kernel_values, sound_speeds, update_pressure, AuxFields, Rate};
 use crate::timestep::{time_step, TimeStep};
@@ -186,10 +186,7 @@ impl Integrator {
             if conc {
                 self.rho0.copy_from_slice(&p.rho[..n]);
             }
-            match params.shepard_form {
-                ShepardForm::Shepard => shepard_filter(p, &self.nl, params.h, &mut self.scratch),
-                ShepardForm::Conservative => conservative_shepard_filter(p, &self.nl, params.h, &mut self.scratch),
-            }
+            density_filter(params.shepard_form, p, &self.nl, params.h, &mut self.scratch);
             if conc {
                 // keep each particle's solute C_i m_i/ρ_i: C/ρ is unchanged by the filter
                 let (rho, rho0) = (&p.rho, &self.rho0);

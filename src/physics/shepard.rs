@@ -4,8 +4,19 @@
 
 use crate::kernel::Wendland;
 use crate::neighbours::NeighbourList;
+use crate::params::ShepardForm;
 use crate::particles::Particles;
+use crate::physics::conservative_shepard::conservative_shepard_filter;
 use rayon::prelude::*;
+
+/// Apply the density filter of the given form (`numerics.shepard_form`): this
+/// module's Shepard filter or the volume-conserving one.
+pub fn density_filter(form: ShepardForm, p: &mut Particles, nl: &NeighbourList, h: f64, scratch: &mut Vec<f64>) {
+    match form {
+        ShepardForm::Shepard => shepard_filter(p, nl, h, scratch),
+        ShepardForm::Conservative => conservative_shepard_filter(p, nl, h, scratch),
+    }
+}
 
 /// Filter the fluid densities in place. `scratch` is reused storage (no
 /// allocation once sized).
