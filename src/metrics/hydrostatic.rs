@@ -46,7 +46,11 @@ impl HydrostaticColumn {
     }
     /// Normalised hydrostatic head Z* at height z [-].
     pub fn head(&self, z: f64) -> f64 {
-        self.pressure(z) / (self.rho_water * self.g) / self.length
+        self.head_of_pressure(self.pressure(z))
+    }
+    /// Normalised pressure head p/(ρ_0,w g L) of a pressure p [Pa] [-].
+    pub fn head_of_pressure(&self, p: f64) -> f64 {
+        p / (self.rho_water * self.g) / self.length
     }
 }
 
@@ -72,7 +76,7 @@ pub fn hydrostatic_errors(p: &Particles, col: &HydrostaticColumn) -> Hydrostatic
             continue;
         }
         let z_star = col.head(p.z[i]);
-        let z_sph = p.p[i] / (col.rho_water * col.g) / col.length;
+        let z_sph = col.head_of_pressure(p.p[i]);
         let d = (z_star - z_sph).abs();
         sum_abs += d;
         n += 1;
@@ -104,11 +108,11 @@ pub fn air_referenced_mean_error(p: &Particles, col: &HydrostaticColumn) -> f64 
     if n_air == 0 {
         return f64::NAN;
     }
-    let shift = excess / n_air as f64 / (col.rho_water * col.g) / col.length;
+    let shift = col.head_of_pressure(excess / n_air as f64);
     let (mut sum, mut n) = (0.0, 0usize);
     for i in 0..p.n_fluid {
         if p.phase[i] == Phase::Water {
-            sum += (col.head(p.z[i]) + shift - p.p[i] / (col.rho_water * col.g) / col.length).abs();
+            sum += (col.head(p.z[i]) + shift - col.head_of_pressure(p.p[i])).abs();
             n += 1;
         }
     }

@@ -281,7 +281,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         ("relative_error", e.relative_error_percent),
         ("relative_error_excluded", e.excluded_above_level as f64),
         ("n_water", e.n_water as f64),
-        ("air_pressure_mean", mean_pressure_of(&p, Phase::Air)),
+        ("air_pressure_mean", p_air.last().copied().unwrap_or(f64::NAN)),
         ("mean_error_26_air_referenced", mean_air_ref.last().copied().unwrap_or(f64::NAN)),
         ("air_volume_change", dv_air.last().copied().unwrap_or(f64::NAN)),
         ("max_speed_end", p.max_fluid_speed()),
