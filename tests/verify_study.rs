@@ -88,6 +88,28 @@ fn names_axes_metrics_and_scales_are_checked() {
         "profile.quick.sweep[0]",
         "either",
     );
+    let with = |w: &str| format!("{{ key = \"numerics.dx\", values = [0.1, 0.125], with = {{ {w} }} }}");
+    assert_names(
+        &bad("{ key = \"numerics.dx\", values = [0.1, 0.125] }", &with("\"numerics.h_factor\" = [1.3]")),
+        "profile.quick.sweep[0].with.\"numerics.h_factor\"",
+        "one value per axis value (2), has 1",
+    );
+    assert_names(
+        &bad("{ key = \"numerics.dx\", values = [0.1, 0.125] }", &with("\"numerics.dx\" = [1.0, 2.0]")),
+        "profile.quick.sweep[0].with.\"numerics.dx\"",
+        "own key",
+    );
+    assert_names(
+        &bad("{ key = \"numerics.dx\", values = [0.1, 0.125] }", &with("\"numerics.h_factor\" = [1.3, [1]]")),
+        "profile.quick.sweep[0].with.\"numerics.h_factor\"[1]",
+        "expected a number",
+    );
+    let good_with = GOOD.replacen(
+        "{ key = \"numerics.dx\", values = [0.1, 0.125] }",
+        &with("\"numerics.h_factor\" = [1.3, 1.5]"),
+        1,
+    );
+    assert!(parse_study(&good_with, "study.toml").is_ok(), "companions of the right length parse");
     assert_names(&bad("times = \"sqrt_g_a\"", "times = \"furlongs\""), "bound[0].times", "furlongs");
     assert_names(&bad("metric = \"max_speed_end\"\nop", "metric = \"nothing\"\nop"), "bound[0].metric", "nothing");
     assert_names(

@@ -176,6 +176,30 @@ impl crate::memory::HeapBytes for InterfaceFields {
     }
 }
 
+/// The CSF force per unit depth [N/m] on the fluid above the horizontal line
+/// z = `z_line` (x, z components): `Σ_{z_i > z_line} V_i σ (−κ_i) n_i`, the
+/// force density σκ∇c̃ of eq. (20) times the particle volume V_i = m_i/ρ_i (the
+/// paper's form; the density-scaled form reweights it by ρ_i/ρ̄).
+///
+/// For a drop of any radius centred on the line, its continuum value is
+/// (0, −2σ) whatever the colour profile: σ∫ κ |∂c/∂r| sinθ r dr dθ with κ = 1/r
+/// over the upper half is 2σ∫|∂c/∂r| dr = 2σ, pulling the upper half down. The
+/// ratio of the discrete z component to −2σ isolates the CSF discretisation
+/// error from the pressure's response in the Laplace test (at rest the jump
+/// σ/R·2R balances exactly this force).
+pub fn half_plane_force(p: &Particles, f: &InterfaceFields, sigma: f64, z_line: f64) -> (f64, f64) {
+    let (mut fx, mut fz) = (0.0, 0.0);
+    for i in 0..p.n_fluid {
+        if p.z[i] > z_line {
+            let v = p.mass[i] / p.rho[i];
+            let s = -sigma * f.kappa[i] * v;
+            fx += s * f.nx[i];
+            fz += s * f.nz[i];
+        }
+    }
+    (fx, fz)
+}
+
 /// Capillary time-step limit 0.25·√(ρ_g h³/(2πσ)) [s] (∞ when σ = 0).
 pub fn capillary_time_step(rho_gas: f64, h: f64, sigma: f64) -> f64 {
     if sigma > 0.0 {
@@ -318,6 +342,39 @@ mod tests {
         // air carries about half the pull in the paper's form, ≈ ρ_g/ρ̄ of it scaled
         assert!(pull(false, true) / plain > 0.3);
         assert!(pull(true, true) / scaled < 0.01);
+    }
+
+    /// The CSF force on a lattice drop's upper half over its continuum value −2σ
+    /// (R = 0.05 m, centre between lattice rows).
+    fn half_drop_force_ratio(dx: f64, h_over_dx: f64, corr: bool) -> f64 {
+        let (r, sigma) = (0.05, 1.0);
+        let h = h_over_dx * dx;
+        let p = drop(r, dx, r + 6.0 * h);
+        let f = fields(&p, h, corr);
+        let (fx, fz) = half_plane_force(&p, &f, sigma, 0.0);
+        assert!(fx.abs() < 1e-12, "a drop symmetric about x = 0 has no net x pull: {fx}");
+        fz / (-2.0 * sigma)
+    }
+
+    #[test]
+    fn half_drop_force_converges_only_as_neighbours_grow_and_with_morris_correction() {
+        // h/Δx = 1.3·(0.01/Δx)^½: h falls as Δx^½ while the neighbour count grows
+        let path = [(0.01, 1.3), (0.005, 1.838), (0.0025, 2.6)];
+        let err = |(dx, k): (f64, f64), corr: bool| (half_drop_force_ratio(dx, k, corr) - 1.0).abs();
+        let corrected: Vec<f64> = path.iter().map(|&s| err(s, true)).collect();
+        // measured 4.5 %, 0.61 %, 0.13 %
+        assert!(corrected[0] > corrected[1] && corrected[1] > corrected[2], "{corrected:?}");
+        assert!(corrected[2] < 0.005, "{corrected:?}");
+        // without the correction the truncated divergence at the band's filtered
+        // edges leaves ≈ 2 % (measured 5.2, 2.1, 1.9 %)
+        let plain = err(path[2], false);
+        assert!(plain > 0.01 && plain < 0.03, "{plain}");
+        // and at fixed h/Δx = 1.3 the error does not fall (measured 4.5, 5.4, 5.5 %):
+        // the lattice sums depend on h/Δx alone, and h/R → 0 only adds the drop's
+        // lattice staircase — the Laplace test's plateau
+        let fixed: Vec<f64> = [0.01, 0.005, 0.0025].iter().map(|&dx| err((dx, 1.3), true)).collect();
+        assert!(fixed.iter().all(|&e| e > 0.04), "{fixed:?}");
+        assert!(fixed[2] >= fixed[0], "{fixed:?}");
     }
 
     #[test]

@@ -58,7 +58,14 @@ fn axis_points(a: &Axis) -> Vec<(Coord, Vec<String>)> {
     if let (Some(key), Some(values)) = (&a.key, &a.values) {
         return values
             .iter()
-            .map(|v| {
+            .enumerate()
+            .map(|(k, v)| {
+                let mut sets = vec![format!("{key}={v}")];
+                for (ckey, cvals) in a.with.iter().flatten() {
+                    if let Some(cv) = cvals.get(k) {
+                        sets.push(format!("{ckey}={cv}"));
+                    }
+                }
                 let (label, value) = match v {
                     toml::Value::String(s) => (s.clone(), None),
                     toml::Value::Float(f) => (v.to_string(), Some(*f)),
@@ -71,7 +78,7 @@ fn axis_points(a: &Axis) -> Vec<(Coord, Vec<String>)> {
                         label,
                         value,
                     },
-                    vec![format!("{key}={v}")],
+                    sets,
                 )
             })
             .collect();
@@ -201,6 +208,7 @@ mod tests {
         Axis {
             key: Some(key.into()),
             values: Some(vals.iter().map(|&v| toml::Value::Float(v)).collect()),
+            with: None,
             name: None,
             variants: None,
         }
@@ -213,6 +221,7 @@ mod tests {
             Axis {
                 key: None,
                 values: None,
+                with: None,
                 name: Some("wall".into()),
                 variants: Some(vec![
                     Variant {
@@ -236,6 +245,22 @@ mod tests {
         let clash = vec![key_axis("fluid.0.r", &[0.1]), key_axis("fluid.1.r", &[0.2])];
         assert_eq!(short_names(&clash), vec!["fluid-0-r".to_string(), "fluid-1-r".to_string()]);
         assert_eq!(product(&[]).len(), 1);
+    }
+
+    #[test]
+    fn companions_move_with_their_axis() {
+        let mut a = key_axis("numerics.dx", &[0.01, 0.005]);
+        let mut with = std::collections::BTreeMap::new();
+        with.insert(
+            "numerics.h_factor".to_string(),
+            vec![toml::Value::Float(1.3), toml::Value::Float(1.838)],
+        );
+        a.with = Some(with);
+        let p = product(&[a]);
+        assert_eq!(p.len(), 2);
+        assert_eq!(p[1].1, vec!["numerics.dx=0.005".to_string(), "numerics.h_factor=1.838".to_string()]);
+        assert_eq!(p[1].0.len(), 1, "the companion is no coordinate of its own");
+        assert_eq!(p[1].0[0].value, Some(0.005));
     }
 
     #[test]

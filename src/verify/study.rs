@@ -13,6 +13,8 @@
 //! set = ["time.end=0.5"]
 //! sweep = [{ key = "numerics.dx", values = [0.05, 0.04] }]   # runs: the Cartesian product
 //! # a named-variant axis: { name = "wall", variants = [{ name = "adami", set = ["numerics.wall_model=adami"] }] }
+//! # companions that move with a key axis's values (one per value; the axis stays numeric):
+//! # { key = "numerics.dx", values = [0.01, 0.005], with = { "numerics.h_factor" = [1.3, 1.838] } }
 //!
 //! [[reference]]                        # a value per run, from reference_data/
 //! metric = "mean_error_26"
@@ -142,6 +144,11 @@ pub struct Axis {
     /// Dotted case parameter (`numerics.dx`).
     pub key: Option<String>,
     pub values: Option<Vec<toml::Value>>,
+    /// Companion parameters of a key axis: dotted key → one value per entry of
+    /// `values`, set together with it (`numerics.h_factor` growing as
+    /// `numerics.dx` falls). The run's coordinate is the axis value alone.
+    #[serde(default)]
+    pub with: Option<std::collections::BTreeMap<String, Vec<toml::Value>>>,
     /// Name of a variant axis (`wall`).
     pub name: Option<String>,
     pub variants: Option<Vec<Variant>>,

@@ -37,7 +37,24 @@ pub fn known_metrics(spec: &StudyFile) -> Vec<String> {
     v
 }
 
+/// One override value of an axis: a number, string or boolean, finite.
+fn check_value(v: &toml::Value, file: &str, field: &str) -> Result<()> {
+    if !matches!(
+        v,
+        toml::Value::Integer(_) | toml::Value::Float(_) | toml::Value::String(_) | toml::Value::Boolean(_)
+    ) {
+        return Err(err(file, field, "expected a number, string or boolean"));
+    }
+    if matches!(v, toml::Value::Float(f) if !f.is_finite()) {
+        return Err(err(file, field, "must be finite"));
+    }
+    Ok(())
+}
+
 fn check_axis(a: &Axis, file: &str, field: &str) -> Result<()> {
+    if a.with.is_some() && a.key.is_none() {
+        return Err(err(file, format!("{field}.with"), "companions belong to a `key` + `values` axis"));
+    }
     match (&a.key, &a.values, &a.name, &a.variants) {
         (Some(key), Some(values), None, None) => {
             parse_assignment(&format!("{key}=0")).map_err(|e| err(file, format!("{field}.key"), e.to_string()))?;
@@ -45,17 +62,26 @@ fn check_axis(a: &Axis, file: &str, field: &str) -> Result<()> {
                 return Err(err(file, format!("{field}.values"), "needs at least one value"));
             }
             for (k, v) in values.iter().enumerate() {
-                if !matches!(
-                    v,
-                    toml::Value::Integer(_) | toml::Value::Float(_) | toml::Value::String(_) | toml::Value::Boolean(_)
-                ) {
-                    return Err(err(file, format!("{field}.values[{k}]"), "expected a number, string or boolean"));
-                }
-                if matches!(v, toml::Value::Float(f) if !f.is_finite()) {
-                    return Err(err(file, format!("{field}.values[{k}]"), "must be finite"));
-                }
+                check_value(v, file, &format!("{field}.values[{k}]"))?;
                 if values[..k].contains(v) {
                     return Err(err(file, format!("{field}.values[{k}]"), format!("{v} appears twice")));
+                }
+            }
+            for (ckey, cvals) in a.with.iter().flatten() {
+                let cfield = format!("{field}.with.\"{ckey}\"");
+                parse_assignment(&format!("{ckey}=0")).map_err(|e| err(file, &cfield, e.to_string()))?;
+                if ckey == key {
+                    return Err(err(file, &cfield, "a companion cannot be the axis's own key"));
+                }
+                if cvals.len() != values.len() {
+                    return Err(err(
+                        file,
+                        &cfield,
+                        format!("needs one value per axis value ({}), has {}", values.len(), cvals.len()),
+                    ));
+                }
+                for (k, v) in cvals.iter().enumerate() {
+                    check_value(v, file, &format!("{cfield}[{k}]"))?;
                 }
             }
             Ok(())
