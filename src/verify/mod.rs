@@ -33,7 +33,7 @@ pub mod summary;
 pub enum Profile {
     /// For CI: coarse, short (all studies in minutes on 2 cores).
     Quick,
-    /// Default: the paper's trends, mostly at coarser Δx (about 80 minutes on 2 cores).
+    /// Default: the paper's trends, mostly at coarser Δx (about 2 hours on 2 cores).
     Standard,
     /// The paper's own resolutions and times.
     Paper,
