@@ -104,6 +104,14 @@ fn names_axes_metrics_and_scales_are_checked() {
         "profile.quick.sweep[0].with.\"numerics.h_factor\"[1]",
         "expected a number",
     );
+    assert_names(
+        &bad(
+            "{ key = \"numerics.dx\", values = [0.1, 0.125] }",
+            &format!("{}, {{ key = \"numerics.h_factor\", values = [2.0] }}", with("\"numerics.h_factor\" = [1.3, 1.5]")),
+        ),
+        "profile.quick.sweep[1]",
+        "`numerics.h_factor` is set by two axes",
+    );
     let good_with = GOOD.replacen(
         "{ key = \"numerics.dx\", values = [0.1, 0.125] }",
         &with("\"numerics.h_factor\" = [1.3, 1.5]"),

@@ -131,6 +131,13 @@ fn check_profiles(spec: &StudyFile, file: &str) -> Result<()> {
             if p.sweep[..k].iter().any(|o| axis_id(o) == axis_id(a)) {
                 return Err(err(file, format!("{field}.sweep[{k}]"), format!("axis `{}` appears twice", axis_id(a))));
             }
+            // a companion moving with one axis must not be swept by another
+            let keys = |o: &Axis| -> Vec<String> {
+                o.key.iter().cloned().chain(o.with.iter().flat_map(|w| w.keys().cloned())).collect()
+            };
+            if let Some(c) = keys(a).iter().find(|c| p.sweep[..k].iter().any(|o| keys(o).contains(c))) {
+                return Err(err(file, format!("{field}.sweep[{k}]"), format!("`{c}` is set by two axes")));
+            }
             let points = a.values.as_ref().map(Vec::len).or(a.variants.as_ref().map(Vec::len)).unwrap_or(0);
             runs = runs.saturating_mul(points.max(1));
             if runs > MAX_RUNS_PER_PROFILE {
