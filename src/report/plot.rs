@@ -1,5 +1,6 @@
 //! Line and point charts as SVG text, with plotters' SVG backend (no fonts needed,
-//! byte-identical output for identical input): axis labels with units, a legend,
+//! byte-identical output for identical input): axis labels with units, a legend
+//! below the chart (one row per series, so it never hides a curve),
 //! linear or logarithmic axes. Non-finite points (and non-positive ones on a log
 //! axis) are left out.
 
@@ -23,10 +24,20 @@ const LIGHT_LINES: usize = 4;
 /// Marker radius [px] and legend swatch length [px].
 const MARKER: u32 = 3;
 const SWATCH: i32 = 18;
+/// The legend sits below the chart (it never hides a curve): one row per
+/// series [px], and the gap between swatch and text [px].
+const LEGEND_ROW: u32 = 20;
+const LEGEND_GAP: i32 = 8;
 /// Fraction of the data range added on each side of a linear axis.
 const PAD: f64 = 0.05;
 /// Factor applied on each side of a log axis.
 const LOG_PAD: f64 = 1.25;
+/// A log axis spanning fewer decades than this labels 1-2-5 ticks, not only the
+/// powers of ten (a convergence sweep over Δx = 0.01…0.0025 m spans 0.6 decade).
+const DENSE_DECADES: f64 = 2.0;
+const DENSE_MANTISSAS: [u32; 3] = [1, 2, 5];
+/// Light grid lines at every mantissa only over this many decades or fewer.
+const LIGHT_DECADES: f64 = 10.0;
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -89,6 +100,79 @@ fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     }
 }
 
+/// Labelled and light tick values of a log axis over [lo, hi] (0 < lo < hi):
+/// the powers of ten; over fewer than `DENSE_DECADES` decades the 1-2-5 values
+/// (every integer mantissa if fewer than two of those fall inside); at most
+/// `LOG_TICKS` labels (every n-th power over a very wide range). Each value is
+/// the double nearest its decimal (`5e-3`), so its label prints short.
+fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
+    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+        return (Vec::new(), Vec::new());
+    }
+    let (k0, k1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let decades = (hi / lo).log10();
+    let pick = |ms: &[u32]| -> Vec<f64> {
+        (k0..=k1)
+            .flat_map(|k| ms.iter().map(move |&m| format!("{m}e{k}").parse::<f64>().unwrap_or(f64::NAN)))
+            .filter(|v| *v >= lo && *v <= hi)
+            .collect()
+    };
+    let every: Vec<u32> = (1..=9).collect();
+    let mut bold = if decades >= DENSE_DECADES {
+        pick(&[1])
+    } else {
+        let b = pick(&DENSE_MANTISSAS);
+        if b.len() >= 2 { b } else { pick(&every) }
+    };
+    if bold.len() > LOG_TICKS {
+        let step = bold.len().div_ceil(LOG_TICKS);
+        bold = bold.into_iter().step_by(step).collect();
+    }
+    let light = if decades <= LIGHT_DECADES { pick(&every).into_iter().filter(|v| !bold.contains(v)).collect() } else { Vec::new() };
+    (bold, light)
+}
+
+/// Colour of each series: our series take the palette in order, references black.
+fn colours(series: &[Series]) -> Vec<RGBColor> {
+    let mut k = 0usize;
+    series
+        .iter()
+        .map(|s| {
+            if s.style == Style::Reference {
+                BLACK
+            } else {
+                k += 1;
+                PALETTE[(k - 1) % PALETTE.len()]
+            }
+        })
+        .collect()
+}
+
+/// The legend in its own area below the chart: a swatch drawn as the series is
+/// (line, points, or reference line with a square) and the label, a row each.
+fn draw_legend(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, c: &Chart) -> Result<(), String> {
+    let x0 = (MARGIN + Y_LABEL_AREA) as i32;
+    let m = MARKER as i32;
+    for ((k, s), col) in c.series.iter().enumerate().zip(colours(&c.series)) {
+        let y = (k as u32 * LEGEND_ROW + LEGEND_ROW / 2) as i32;
+        match s.style {
+            Style::Points => area.draw(&Circle::new((x0 + SWATCH / 2, y), MARKER, col.filled())),
+            Style::Reference => {
+                area.draw(&PathElement::new(vec![(x0, y), (x0 + SWATCH, y)], col.stroke_width(1))).map_err(io_err)?;
+                area.draw(&Rectangle::new([(x0 + SWATCH / 2 - m, y - m), (x0 + SWATCH / 2 + m, y + m)], col.stroke_width(1)))
+            }
+            Style::Line | Style::LinePoints => area.draw(&PathElement::new(vec![(x0, y), (x0 + SWATCH, y)], col.stroke_width(2))),
+        }
+        .map_err(io_err)?;
+        let style = TextStyle::from(("sans-serif", LABEL_FONT).into_font()).pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Left,
+            plotters::style::text_anchor::VPos::Center,
+        ));
+        area.draw(&Text::new(s.label.clone(), (x0 + SWATCH + LEGEND_GAP, y), style)).map_err(io_err)?;
+    }
+    Ok(())
+}
+
 fn io_err<E: std::fmt::Debug>(e: E) -> String {
     format!("{e:?}")
 }
@@ -116,23 +200,12 @@ where
         .max_light_lines(LIGHT_LINES)
         .draw()
         .map_err(io_err)?;
-    let mut colour = 0usize;
-    for s in &c.series {
+    for (s, col) in c.series.iter().zip(colours(&c.series)) {
         let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|&(x, y)| usable(x, c.log_x) && usable(y, c.log_y)).collect();
-        let col = if s.style == Style::Reference {
-            BLACK
-        } else {
-            colour += 1;
-            PALETTE[(colour - 1) % PALETTE.len()]
-        };
-        let legend = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + SWATCH, y)], col.stroke_width(2));
         match s.style {
             Style::Line | Style::LinePoints | Style::Reference => {
                 let width = if s.style == Style::Reference { 1 } else { 2 };
-                ch.draw_series(LineSeries::new(pts.clone(), col.stroke_width(width)))
-                    .map_err(io_err)?
-                    .label(&s.label)
-                    .legend(legend);
+                ch.draw_series(LineSeries::new(pts.clone(), col.stroke_width(width))).map_err(io_err)?;
                 if s.style == Style::LinePoints {
                     ch.draw_series(pts.iter().map(|&p| Circle::new(p, MARKER, col.filled()))).map_err(io_err)?;
                 }
@@ -146,19 +219,10 @@ where
                 }
             }
             Style::Points => {
-                ch.draw_series(pts.iter().map(|&p| Circle::new(p, MARKER, col.filled())))
-                    .map_err(io_err)?
-                    .label(&s.label)
-                    .legend(move |(x, y)| Circle::new((x + SWATCH / 2, y), MARKER, col.filled()));
+                ch.draw_series(pts.iter().map(|&p| Circle::new(p, MARKER, col.filled()))).map_err(io_err)?;
             }
         }
     }
-    ch.configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", LABEL_FONT))
-        .draw()
-        .map_err(io_err)?;
     Ok(())
 }
 
@@ -166,15 +230,23 @@ where
 pub fn render_svg(c: &Chart) -> Result<String, String> {
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
+        let legend_h = if c.series.is_empty() { 0 } else { c.series.len() as u32 * LEGEND_ROW + MARGIN };
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT + legend_h)).into_drawing_area();
         root.fill(&WHITE).map_err(io_err)?;
+        let (plot_area, legend_area) = root.split_vertically(HEIGHT);
+        draw_legend(&legend_area, c)?;
+        let root = plot_area;
         let xr = range(c.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)), c.log_x);
         let yr = range(c.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)), c.log_y);
+        let log_axis = |r: (f64, f64)| {
+            let (bold, light) = log_ticks(r.0, r.1);
+            (r.0..r.1).log_scale().with_key_points(bold).with_light_points(light)
+        };
         match (c.log_x, c.log_y) {
             (false, false) => draw(&root, c, xr.0..xr.1, yr.0..yr.1)?,
-            (true, false) => draw(&root, c, (xr.0..xr.1).log_scale(), yr.0..yr.1)?,
-            (false, true) => draw(&root, c, xr.0..xr.1, (yr.0..yr.1).log_scale())?,
-            (true, true) => draw(&root, c, (xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale())?,
+            (true, false) => draw(&root, c, log_axis(xr), yr.0..yr.1)?,
+            (false, true) => draw(&root, c, xr.0..xr.1, log_axis(yr))?,
+            (true, true) => draw(&root, c, log_axis(xr), log_axis(yr))?,
         }
         root.present().map_err(io_err)?;
     }
@@ -223,6 +295,22 @@ mod tests {
         let empty = Chart { series: vec![], ..chart(true) };
         assert!(render_svg(&empty).unwrap().contains("<svg"));
     }
+    #[test]
+    fn log_ticks_label_short_ranges_densely() {
+        // a convergence sweep: 0.6 decade gets 1-2-5 labels, not one power of ten
+        let (bold, light) = log_ticks(0.0025 / LOG_PAD, 0.01 * LOG_PAD);
+        assert_eq!(bold, vec![0.002, 0.005, 0.01]);
+        assert!(light.contains(&0.003) && light.contains(&0.008) && !light.contains(&0.005));
+        assert_eq!(format!("{:?}", bold[1]), "0.005", "labels print short");
+        // under one 1-2-5 step: every mantissa
+        assert_eq!(log_ticks(2.1, 4.9).0, vec![3.0, 4.0]);
+        // wide: the powers of ten only, at most LOG_TICKS of them
+        assert_eq!(log_ticks(1e-4, 1e3).0, vec![1e-4, 1e-3, 1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3]);
+        assert!(log_ticks(1e-100, 1e100).0.len() <= LOG_TICKS);
+        assert!(log_ticks(1e-100, 1e100).1.is_empty());
+        assert_eq!(log_ticks(0.0, 1.0), (vec![], vec![]));
+    }
+
     #[test]
     fn ranges_pad_and_skip_unusable_values() {
         assert_eq!(range([1.0, 3.0, f64::NAN].into_iter(), false), (0.9, 3.1));
