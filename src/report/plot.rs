@@ -132,6 +132,32 @@ fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
     (bold, light)
 }
 
+/// Outline of the k-th reference's marker around its point [px offsets]: square,
+/// triangle, diamond in turn, so that black references stay distinguishable.
+fn reference_marker(k: usize) -> Vec<(i32, i32)> {
+    let m = MARKER as i32;
+    let n = m + 1;
+    match k % 3 {
+        0 => vec![(-m, -m), (m, -m), (m, m), (-m, m), (-m, -m)],
+        1 => vec![(0, -n), (n, m), (-n, m), (0, -n)],
+        _ => vec![(0, -n), (n, 0), (0, n), (-n, 0), (0, -n)],
+    }
+}
+
+/// Index of each reference among the references (its marker), None for ours.
+fn reference_index(series: &[Series]) -> Vec<Option<usize>> {
+    let mut k = 0usize;
+    series
+        .iter()
+        .map(|s| {
+            (s.style == Style::Reference).then(|| {
+                k += 1;
+                k - 1
+            })
+        })
+        .collect()
+}
+
 /// Colour of each series: our series take the palette in order, references black.
 fn colours(series: &[Series]) -> Vec<RGBColor> {
     let mut k = 0usize;
@@ -149,17 +175,18 @@ fn colours(series: &[Series]) -> Vec<RGBColor> {
 }
 
 /// The legend in its own area below the chart: a swatch drawn as the series is
-/// (line, points, or reference line with a square) and the label, a row each.
+/// (line, points, or reference line with its marker) and the label, a row each.
 fn draw_legend(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, c: &Chart) -> Result<(), String> {
     let x0 = (MARGIN + Y_LABEL_AREA) as i32;
-    let m = MARKER as i32;
+    let refs = reference_index(&c.series);
     for ((k, s), col) in c.series.iter().enumerate().zip(colours(&c.series)) {
         let y = (k as u32 * LEGEND_ROW + LEGEND_ROW / 2) as i32;
         match s.style {
             Style::Points => area.draw(&Circle::new((x0 + SWATCH / 2, y), MARKER, col.filled())),
             Style::Reference => {
                 area.draw(&PathElement::new(vec![(x0, y), (x0 + SWATCH, y)], col.stroke_width(1))).map_err(io_err)?;
-                area.draw(&Rectangle::new([(x0 + SWATCH / 2 - m, y - m), (x0 + SWATCH / 2 + m, y + m)], col.stroke_width(1)))
+                let marker = reference_marker(refs[k].unwrap_or(0));
+                area.draw(&(EmptyElement::at((x0 + SWATCH / 2, y)) + PathElement::new(marker, col.stroke_width(1))))
             }
             Style::Line | Style::LinePoints => area.draw(&PathElement::new(vec![(x0, y), (x0 + SWATCH, y)], col.stroke_width(2))),
         }
@@ -200,7 +227,7 @@ where
         .max_light_lines(LIGHT_LINES)
         .draw()
         .map_err(io_err)?;
-    for (s, col) in c.series.iter().zip(colours(&c.series)) {
+    for ((s, col), r) in c.series.iter().zip(colours(&c.series)).zip(reference_index(&c.series)) {
         let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|&(x, y)| usable(x, c.log_x) && usable(y, c.log_y)).collect();
         match s.style {
             Style::Line | Style::LinePoints | Style::Reference => {
@@ -209,13 +236,10 @@ where
                 if s.style == Style::LinePoints {
                     ch.draw_series(pts.iter().map(|&p| Circle::new(p, MARKER, col.filled()))).map_err(io_err)?;
                 }
-                if s.style == Style::Reference {
-                    let m = MARKER as i32;
-                    ch.draw_series(
-                        pts.iter()
-                            .map(|&p| EmptyElement::at(p) + Rectangle::new([(-m, -m), (m, m)], col.stroke_width(1))),
-                    )
-                    .map_err(io_err)?;
+                if let Some(r) = r {
+                    let marker = reference_marker(r);
+                    ch.draw_series(pts.iter().map(|&p| EmptyElement::at(p) + PathElement::new(marker.clone(), col.stroke_width(1))))
+                        .map_err(io_err)?;
                 }
             }
             Style::Points => {
@@ -295,6 +319,19 @@ mod tests {
         let empty = Chart { series: vec![], ..chart(true) };
         assert!(render_svg(&empty).unwrap().contains("<svg"));
     }
+    #[test]
+    fn references_take_distinct_markers_and_the_legend_sits_below() {
+        let c = chart(false);
+        assert_eq!(reference_index(&c.series), vec![None, Some(0), None]);
+        assert_eq!(colours(&c.series)[1], BLACK);
+        let (a, b, d) = (reference_marker(0), reference_marker(1), reference_marker(2));
+        assert!(a != b && b != d && a != d);
+        assert_eq!(reference_marker(3), a);
+        let svg = render_svg(&c).unwrap();
+        let height = HEIGHT + c.series.len() as u32 * LEGEND_ROW + MARGIN;
+        assert!(svg.contains(&format!("height=\"{height}\"")), "the picture grows by the legend's rows");
+    }
+
     #[test]
     fn log_ticks_label_short_ranges_densely() {
         // a convergence sweep: 0.6 decade gets 1-2-5 labels, not one power of ten
