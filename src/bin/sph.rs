@@ -125,9 +125,7 @@ fn bench(a: &BenchArgs) -> Result<(), SphError> {
     }
     let mut rows = Vec::new();
     for &n in &a.particles {
-        if let Some(n) = n {
-            twophase_sph::bench::check_memory(n, a.threads.len())?;
-        }
+        // `measure` refuses a particle count that would not fit in memory
         for r in measure(&BenchSpec { case: &a.case, particles: n, threads: &a.threads, steps: a.steps })? {
             print_row(&r, a.json);
             rows.push(r);
