@@ -179,6 +179,10 @@ fn colours(series: &[Series]) -> Vec<RGBColor> {
 fn draw_legend(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, c: &Chart) -> Result<(), String> {
     let x0 = (MARGIN + Y_LABEL_AREA) as i32;
     let refs = reference_index(&c.series);
+    let text = TextStyle::from(("sans-serif", LABEL_FONT).into_font()).pos(plotters::style::text_anchor::Pos::new(
+        plotters::style::text_anchor::HPos::Left,
+        plotters::style::text_anchor::VPos::Center,
+    ));
     for ((k, s), col) in c.series.iter().enumerate().zip(colours(&c.series)) {
         let y = (k as u32 * LEGEND_ROW + LEGEND_ROW / 2) as i32;
         match s.style {
@@ -191,11 +195,7 @@ fn draw_legend(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, c: &Chart
             Style::Line | Style::LinePoints => area.draw(&PathElement::new(vec![(x0, y), (x0 + SWATCH, y)], col.stroke_width(2))),
         }
         .map_err(io_err)?;
-        let style = TextStyle::from(("sans-serif", LABEL_FONT).into_font()).pos(plotters::style::text_anchor::Pos::new(
-            plotters::style::text_anchor::HPos::Left,
-            plotters::style::text_anchor::VPos::Center,
-        ));
-        area.draw(&Text::new(s.label.clone(), (x0 + SWATCH + LEGEND_GAP, y), style)).map_err(io_err)?;
+        area.draw(&Text::new(s.label.clone(), (x0 + SWATCH + LEGEND_GAP, y), text.clone())).map_err(io_err)?;
     }
     Ok(())
 }
