@@ -19,10 +19,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for r in [0.05, 0.1] {
         for dx in [0.01, 0.005, 0.0025] {
             let growing = 1.3 * (0.01f64 / dx).sqrt();
-            for (path, k) in [("fixed", 1.3), ("growing", growing)] {
-                if path == "growing" && dx == 0.01 {
-                    continue; // the two paths start together
-                }
+            // the two paths start together at Δx = 0.01 m
+            let paths = if dx == 0.01 { vec![("both", 1.3)] } else { vec![("fixed", 1.3), ("growing", growing)] };
+            for (path, k) in paths {
                 let sets: Vec<String> = vec![
                     format!("fluid.1.r={r}"),
                     format!("numerics.dx={dx}"),
@@ -41,7 +40,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     f.compute(&p, &nl, h, corr);
                     let (_, fz) = half_plane_force(&p, &f, SIGMA, 0.0);
                     let ratio = fz / (-2.0 * SIGMA);
-                    let path = if dx == 0.01 { "both" } else { path };
                     println!("{r},{dx},{k:.4},{path},{corr},{n_water},{ratio:.5},{:.3}", 100.0 * (ratio - 1.0));
                 }
             }
