@@ -20,6 +20,7 @@ use crate::physics::generalized_wall::GeneralizedWalls;
 use crate::physics::eos::tait_pressure;
 use crate::physics::shepard::density_filter;
 use crate::physics::surface_tension::{InterfaceFields, Pairs};
+use crate::scheme::Scheme;
 use crate::rates::{concentration_norms, evaluate_with, needs_kernel_values, sound_speeds, update_pressure, AuxFields, Rate};
 use crate::timestep::{time_step, TimeStep};
 use rayon::prelude::*;
@@ -75,6 +76,9 @@ pub struct Integrator {
     pub volume: Vec<f64>,
     /// Kernel values of every neighbour pair of the last evaluation.
     pub kernel: PairKernel,
+    /// The terms of an evaluation, resolved from the parameters (again only when
+    /// an evaluation is given other parameters).
+    pub scheme: Scheme,
     /// Re-sort the fluid particles by cell at a neighbour-list rebuild due at the
     /// start of a step, once this many rebuilds have passed since the last sort
     /// (default [`REORDER_BUILDS`]; 0: never). `Particles::id` keeps the set-up order.
@@ -113,6 +117,7 @@ impl Integrator {
             sound: Vec::new(),
             volume: Vec::new(),
             kernel: PairKernel::default(),
+            scheme: Scheme::resolve(params),
             reorder_builds: REORDER_BUILDS,
             cell_order: CellOrder::default(),
             sorted_at: 1,
@@ -167,7 +172,10 @@ impl Integrator {
         concentration_norms(&pairs, params, &mut self.conc_norm);
         sound_speeds(p, params, &mut self.sound);
         let aux = AuxFields { walls: &self.walls, interface: Some(&self.interface), conc_norm: &self.conc_norm, sound: &self.sound };
-        evaluate_with(&pairs, &aux, params, &mut self.rates);
+        if self.scheme.params != *params {
+            self.scheme = Scheme::resolve(params);
+        }
+        evaluate_with(&pairs, &aux, &self.scheme, &mut self.rates);
     }
 
     /// Advance one step, with Δt capped at `dt_cap` (to land on output times).

@@ -32,6 +32,7 @@ pub mod relax;
 pub mod report;
 pub mod resume;
 pub mod run;
+pub mod scheme;
 pub mod timestep;
 pub mod verify;
 

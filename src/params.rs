@@ -200,10 +200,11 @@ impl Default for ConcentrationParams {
     }
 }
 
-/// The pair terms of one evaluation (`numerics.scheme`).
+/// Which scheme's terms an evaluation runs (`numerics.scheme`; resolved into its
+/// pass list by `crate::scheme::Scheme`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
-pub enum Scheme {
+pub enum SchemeKind {
     /// Zamanipour et al. (2017) as corrected in FORMULATION (default): momentum (6)
     /// with the χ interface term (8), continuity (5) in the configured form.
     #[default]
@@ -214,9 +215,9 @@ pub enum Scheme {
     Riemann,
 }
 
-impl Scheme {
+impl SchemeKind {
     pub fn is_paper(&self) -> bool {
-        *self == Scheme::Paper
+        *self == SchemeKind::Paper
     }
 }
 
@@ -255,8 +256,8 @@ pub struct SolverParams {
     /// Continuity formulation. Default `Volume` (the printed `Mass` is an option).
     pub continuity: ContinuityForm,
     /// Pair terms. Default `Paper`; absent in a run.json written before it existed.
-    #[serde(default, skip_serializing_if = "Scheme::is_paper")]
-    pub scheme: Scheme,
+    #[serde(default, skip_serializing_if = "SchemeKind::is_paper")]
+    pub scheme: SchemeKind,
     /// Wall model. Default repulsive.
     pub wall_model: WallModel,
     /// Wall force parameters.

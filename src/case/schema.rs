@@ -282,8 +282,8 @@ pub struct Numerics {
     /// "paper" (default: momentum (6) with the χ term (8), continuity (5)) or
     /// "riemann" (the two-phase Riemann pair terms of Zhang et al. 2017 and
     /// Rezavand et al. 2020, `physics::riemann`; needs χ = 0 and the volume form).
-    #[serde(default, skip_serializing_if = "crate::params::Scheme::is_paper")]
-    pub scheme: crate::params::Scheme,
+    #[serde(default, skip_serializing_if = "crate::params::SchemeKind::is_paper")]
+    pub scheme: crate::params::SchemeKind,
     /// "repulsive" (default: Monaghan & Kos / Rogers et al. force from one line of
     /// boundary particles) or "adami" (Adami et al. 2012 generalised wall: layers
     /// of dummy particles behind each wall line, pressure extrapolated per phase).

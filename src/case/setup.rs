@@ -13,7 +13,7 @@ use super::hexagonal;
 use super::schema::{Case, FluidBlock, FluidPhase, Shape, Side};
 use super::validate::block_bbox;
 use crate::error::{Result, SphError};
-use crate::params::{Lattice, PhaseConstants, Scheme, SolverParams, WallModel, WallParams, WallStrength};
+use crate::params::{Lattice, PhaseConstants, SchemeKind, SolverParams, WallModel, WallParams, WallStrength};
 use crate::particles::{Particles, Phase};
 use crate::physics::concentration::{ConcentrationParams, Gaussian};
 use crate::physics::eos::{tait_beta, tait_c0, tait_density};
@@ -281,7 +281,7 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
         let (x, z) = (x + n.lattice_jitter * dx * jx, z + n.lattice_jitter * dx * jz);
         let rho = tait_density(pressure[i], k);
         // the Riemann scheme: every particle's volume m/ρ is its lattice cell's
-        let rho_mass = if n.scheme == Scheme::Riemann { rho } else { k.rho0 };
+        let rho_mass = if n.scheme == SchemeKind::Riemann { rho } else { k.rho0 };
         particles.push_fluid(x, z, rho, mass_fraction(n.lattice) * rho_mass * cells[i].0 * cells[i].1, phase);
     }
     fill_initial_field(case, &mut particles);

@@ -121,7 +121,7 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
             format!("missing: relax_time = {} s needs the damping time τ of the relaxation (e.g. relax_damping = 0.1, in s)", n.relax_time)
         })?,
     }
-    if n.scheme == crate::params::Scheme::Riemann {
+    if n.scheme == crate::params::SchemeKind::Riemann {
         check(n.chi == 0.0, file, "numerics.chi", || {
             format!("{}: the χ interface term (8) belongs to scheme = \"paper\"; the \"riemann\" scheme's interface is its two-phase Riemann problem (set numerics.chi = 0)", n.chi)
         })?;

@@ -28,6 +28,8 @@
 //! the interface it is not antisymmetric: an air particle sees a water neighbour
 //! with the weight (1 + ρ_w/ρ_a)·V_j ≈ 834 V_j.
 
+use crate::params::SolverParams;
+use crate::physics::pair::{Fields, Own, Pair, PairTerm, Sums};
 use serde::{Deserialize, Serialize};
 
 pub use crate::params::{ConcentrationForm, ConcentrationParams};
@@ -100,6 +102,51 @@ pub fn compression(form: ConcentrationForm, c_i: f64, rho_i: f64, drho_i: f64) -
     match form {
         ConcentrationForm::Consistent => c_i / rho_i * drho_i,
         ConcentrationForm::Printed => 0.0,
+    }
+}
+
+/// The solute's pair term of a scheme's pass list: eq. (23) in the configured form.
+#[derive(Debug, Clone, Copy)]
+pub struct SoluteFlux {
+    pub form: ConcentrationForm,
+    /// D̄ of each pair of fluid phases [m²/s].
+    pub d_bar: [[f64; 2]; 2],
+    /// η² [m²].
+    pub eta2: f64,
+}
+
+impl SoluteFlux {
+    /// The term, or None when the concentration is not evolved.
+    pub fn from_params(params: &SolverParams) -> Option<Self> {
+        let d = |a: usize, b: usize| harmonic_mean(params.phases[a].diffusivity, params.phases[b].diffusivity);
+        params.concentration.active.then(|| Self { form: params.concentration.form, d_bar: [[d(0, 0), d(0, 1)], [d(1, 0), d(1, 1)]], eta2: params.eta2() })
+    }
+}
+
+impl PairTerm for SoluteFlux {
+    #[inline(always)]
+    fn add(&self, i: &Own, j: &Pair, f: &Fields, s: &mut Sums) {
+        let q = ConcentrationPair {
+            c_i: f.p.conc[i.i],
+            c_j: f.p.conc[j.j],
+            d_bar: self.d_bar[i.phase][j.phase],
+            rho_i: i.rho,
+            rho_j: j.rho,
+            m_j: j.m,
+            v_j: f.volume[j.j],
+            f_ij: (j.rx * j.gx + j.rz * j.gz) / (j.r2 + self.eta2),
+            v_dot_grad: j.v_dot_grad,
+            norm_ij: if f.conc_norm.is_empty() { 1.0 } else { 0.5 * (f.conc_norm[i.i] + f.conc_norm[j.j]) },
+        };
+        s.dconc += pair_rate(self.form, &q);
+    }
+
+    fn describe(&self, out: &mut Vec<String>) {
+        let form = match self.form {
+            ConcentrationForm::Consistent => "consistent form (harmonic-mean D, −C∇·v)",
+            ConcentrationForm::Printed => "as printed",
+        };
+        out.push(format!("solute advection–diffusion (21)–(23), {form}, D̄ water/air/mixed = {:e}/{:e}/{:e} m²/s", self.d_bar[0][0], self.d_bar[1][1], self.d_bar[0][1]));
     }
 }
 

@@ -12,7 +12,8 @@
 //! `−2 δ h c_0 (ρ_j − ρ_i − ρ^H_ji) F |r|²/(|r|² + η²) V_j` per pair.
 //! `numerics.delta` = δ, 0 by default (off, as in the paper); 0.1 is the usual value.
 
-use crate::params::PhaseConstants;
+use crate::params::{PhaseConstants, SolverParams};
+use crate::physics::pair::{Fields, Own, Pair, PairTerm, Sums};
 
 /// One same-phase pair for the diffusion term.
 #[derive(Debug, Clone, Copy)]
@@ -92,6 +93,46 @@ impl HydrostaticDensity {
 pub fn density_diffusion(delta_h_c0: f64, pair: &DiffusionPair, hydro: &HydrostaticDensity) -> f64 {
     let psi = pair.rho_ji - hydro.at(pair.z_ij);
     -2.0 * delta_h_c0 * psi * pair.f * pair.r2 / pair.r2_eta * pair.v_j
+}
+
+/// The δ-SPH term of a scheme's pass list, per phase.
+#[derive(Debug, Clone, Copy)]
+pub struct DeltaSph {
+    /// δ [-].
+    pub delta: f64,
+    /// δ h c_0 of each fluid phase [m²/s].
+    pub delta_h_c0: [f64; 2],
+    pub hydro: [HydrostaticDensity; 2],
+    /// η² [m²].
+    pub eta2: f64,
+}
+
+impl DeltaSph {
+    /// The term, or None when δ = 0.
+    pub fn from_params(params: &SolverParams) -> Option<Self> {
+        let delta_h = params.delta * params.h;
+        (delta_h != 0.0).then(|| Self {
+            delta: params.delta,
+            delta_h_c0: params.phases.map(|k| delta_h * k.c0),
+            hydro: params.phases.map(|k| HydrostaticDensity::new(params.gravity, &k)),
+            eta2: params.eta2(),
+        })
+    }
+}
+
+impl PairTerm for DeltaSph {
+    /// Same-phase pairs only, into `s.ddiff` (kept apart from the flow's dρ/dt).
+    #[inline(always)]
+    fn add(&self, i: &Own, j: &Pair, f: &Fields, s: &mut Sums) {
+        if j.same {
+            let pair = DiffusionPair { rho_ji: j.rho - i.rho, z_ij: j.rz, f: j.f, r2: j.r2, r2_eta: j.r2 + self.eta2, v_j: f.volume[j.j] };
+            s.ddiff += density_diffusion(self.delta_h_c0[i.phase], &pair, &self.hydro[i.phase]);
+        }
+    }
+
+    fn describe(&self, out: &mut Vec<String>) {
+        out.push(format!("δ-SPH density diffusion (Molteni & Colagrossi 2009, hydrostatic correction of Fourtakas et al. 2019), same phase only, δ = {}", self.delta));
+    }
 }
 
 #[cfg(test)]

@@ -51,6 +51,7 @@ use crate::particles::Particles;
 use crate::physics::continuity::continuity_term;
 use crate::physics::eos::{sound_speed, tait_density};
 use crate::physics::momentum::{paper_bracket, BracketContext};
+use crate::physics::pair::{Fields, Own, Sums, WallTerm};
 use crate::physics::viscosity::ViscousPair;
 use rayon::prelude::*;
 
@@ -210,26 +211,6 @@ impl crate::memory::HeapBytes for GeneralizedWalls {
     }
 }
 
-/// The fluid particle's side of its wall interactions.
-#[derive(Debug, Clone, Copy)]
-pub struct FluidParticle {
-    /// Position [m].
-    pub x: f64,
-    pub z: f64,
-    /// Velocity [m/s].
-    pub vx: f64,
-    pub vz: f64,
-    /// Density [kg/m³] and pressure [Pa].
-    pub rho: f64,
-    pub p: f64,
-    /// Mass m_i [kg/m].
-    pub m: f64,
-    /// Local sound speed [m/s] (artificial viscosity only).
-    pub c: f64,
-    /// Fluid phase index (0 water, 1 air).
-    pub phase: usize,
-}
-
 /// Wall contributions to one fluid particle's rates.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct WallSums {
@@ -245,7 +226,7 @@ pub struct WallSums {
 /// Sum the wall terms of fluid particle `fi` over its wall neighbours `walls`
 /// (indices ≥ n_fluid into `p`), with the dummy states in `gw`.
 #[inline]
-pub fn wall_terms(fi: &FluidParticle, walls: &[u32], p: &Particles, gw: &GeneralizedWalls, params: &SolverParams) -> WallSums {
+pub fn wall_terms(fi: &Own, walls: &[u32], p: &Particles, gw: &GeneralizedWalls, params: &SolverParams) -> WallSums {
     let h = params.h;
     let eta2 = params.eta2();
     let r_max2 = SUPPORT * SUPPORT * h * h;
@@ -279,6 +260,36 @@ pub fn wall_terms(fi: &FluidParticle, walls: &[u32], p: &Particles, gw: &General
         s.visc_speed = s.visc_speed.max(h * v_dot_r.abs() / (r2 + eta2));
     }
     s
+}
+
+/// The Adami walls of the paper's scheme, with this evaluation's dummy states.
+#[derive(Debug, Clone, Copy)]
+pub struct AdamiWalls<'a> {
+    pub params: &'a SolverParams,
+    pub states: &'a GeneralizedWalls,
+}
+
+impl AdamiWalls<'_> {
+    /// What the walls are, for a scheme's description.
+    pub fn describe(params: &SolverParams) -> String {
+        format!("Adami, Hu & Adams (2012) walls: {} dummy layers, pressure extrapolated per phase", dummy_layers(params.h, params.dx))
+    }
+}
+
+impl WallTerm for AdamiWalls<'_> {
+    #[inline(always)]
+    fn add(&self, i: &Own, walls: &[u32], f: &Fields, s: &mut Sums) {
+        add_wall_sums(&wall_terms(i, walls, f.p, self.states, self.params), s);
+    }
+}
+
+/// Adds one particle's wall sums to its pass sums.
+#[inline(always)]
+pub fn add_wall_sums(w: &WallSums, s: &mut Sums) {
+    s.ax += w.ax;
+    s.az += w.az;
+    s.drho += w.drho;
+    s.visc_speed = s.visc_speed.max(w.visc_speed);
 }
 
 #[cfg(test)]
@@ -457,7 +468,7 @@ pub(crate) mod tests {
                 az -= p.mass[j] * b * f * rz;
             }
             if with_walls {
-                let fi = FluidParticle { x: p.x[i], z: p.z[i], vx: 0.0, vz: 0.0, rho: p.rho[i], p: p.p[i], m: p.mass[i], c: 0.0, phase: 0 };
+                let fi = Own { i, x: p.x[i], z: p.z[i], vx: 0.0, vz: 0.0, rho: p.rho[i], p: p.p[i], m: p.mass[i], c: 0.0, phase: 0 };
                 let s = wall_terms(&fi, nl.walls(i), &p, &gw, &pr);
                 assert_eq!(s.drho, 0.0);
                 ax += s.ax;
@@ -496,7 +507,7 @@ pub(crate) mod tests {
         let p = tank(&pr, 0);
         let (nl, gw) = walls_for(&p, &pr);
         let i = 2 * (WIDTH / DX).round() as usize; // left column, third row
-        let fi = FluidParticle { x: p.x[i], z: p.z[i], vx: -0.1, vz: 0.0, rho: p.rho[i], p: p.p[i], m: p.mass[i], c: 0.0, phase: 0 };
+        let fi = Own { i, x: p.x[i], z: p.z[i], vx: -0.1, vz: 0.0, rho: p.rho[i], p: p.p[i], m: p.mass[i], c: 0.0, phase: 0 };
         let s = wall_terms(&fi, nl.walls(i), &p, &gw, &pr);
         assert!(s.drho > 0.0, "{s:?}");
         assert!(s.visc_speed > 0.0);

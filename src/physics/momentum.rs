@@ -6,7 +6,7 @@
 //! `interface_pressure`); `rates` sums it over fluid neighbours and the Adami walls'
 //! dummy particles (`generalized_wall`) with the same function.
 
-use crate::params::ViscosityForm;
+use crate::params::{SolverParams, ViscosityForm};
 use crate::physics::interface_pressure::interface_pressure;
 use crate::physics::viscosity::{artificial_viscosity, cleary_viscosity, ViscousPair};
 
@@ -27,6 +27,27 @@ pub struct BracketContext {
     /// h [m] and η² [m²].
     pub h: f64,
     pub eta2: f64,
+}
+
+impl BracketContext {
+    /// The case's: χ (zero between phases of the Riemann scheme, which refuses χ ≠ 0),
+    /// viscosity form, α, h, η².
+    pub fn new(params: &SolverParams) -> Self {
+        Self { chi_coef: params.interface_coefficient(), viscosity: params.viscosity, alpha: params.alpha, h: params.h, eta2: params.eta2() }
+    }
+
+    /// The viscous part, for a scheme's description.
+    pub fn describe(&self) -> String {
+        let visc = match self.viscosity {
+            ViscosityForm::Cleary => "Cleary viscosity (7), |r|² + η² denominator",
+            ViscosityForm::Printed => "Cleary viscosity (7), printed h|r| denominator",
+        };
+        if self.alpha != 0.0 {
+            format!("{visc}; Monaghan artificial viscosity α = {}", self.alpha)
+        } else {
+            visc.to_string()
+        }
+    }
 }
 
 /// A pair's bracket given its pressure part [Pa/(kg/m³)²]: `pressure + Π_ij`, the

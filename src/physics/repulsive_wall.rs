@@ -41,7 +41,8 @@
 //! q = `Q_MIN`, so the force stays finite and points back into the fluid
 //! (SPHysics2D gives it no force at all and loses it through the wall).
 
-use crate::params::{Lattice, WallParams, WallTangential};
+use crate::params::{Lattice, SolverParams, WallParams, WallTangential};
+use crate::physics::pair::{Fields, Own, Sums, WallTerm};
 use std::f64::consts::PI;
 
 /// Smallest q = ψ/(2h) used in R(ψ), to keep the force finite at the wall line.
@@ -181,6 +182,44 @@ pub fn wall_acceleration(c: &WallContact, wall: &WallParams, h: f64) -> (f64, f6
     let eps = depth_factor(c.z, c.z_wall, wall.still_water_level, wall.still_water_depth) + velocity_factor(u_perp, c.c_ref);
     let f = a * repulsion_shape(psi, h) * p * eps;
     (f * c.nx, f * c.nz)
+}
+
+/// The repulsive walls of a scheme's pass list.
+#[derive(Debug, Clone, Copy)]
+pub struct RepulsiveWalls {
+    pub wall: WallParams,
+    /// h [m].
+    pub h: f64,
+    /// The water's c_0 [m/s], ε(u⊥)'s reference.
+    pub c_ref: f64,
+}
+
+impl RepulsiveWalls {
+    pub fn new(params: &SolverParams) -> Self {
+        Self { wall: params.wall, h: params.h, c_ref: params.phases[0].c0 }
+    }
+
+    /// What the walls are, for a scheme's description.
+    pub fn describe(&self) -> String {
+        format!(
+            "repulsive walls (Monaghan & Kos 1999, Rogers et al. 2009; FORMULATION §2), Δb = {} m, strength scale s = {}, calibration κ = {}",
+            self.wall.spacing, self.wall.speed_scale, self.wall.calibration
+        )
+    }
+}
+
+impl WallTerm for RepulsiveWalls {
+    #[inline(always)]
+    fn add(&self, i: &Own, walls: &[u32], f: &Fields, s: &mut Sums) {
+        let p = f.p;
+        for &k in walls {
+            let k = k as usize;
+            let c = WallContact { rx: i.x - p.x[k], rz: i.z - p.z[k], nx: p.nx[k], nz: p.nz[k], vx: i.vx, vz: i.vz, z: i.z, z_wall: p.z[k], c: i.c, c_ref: self.c_ref };
+            let (wx, wz) = wall_acceleration(&c, &self.wall, self.h);
+            s.ax += wx;
+            s.az += wz;
+        }
+    }
 }
 
 #[cfg(test)]

@@ -29,6 +29,11 @@
 //! interface) and is left out between phases, where the hydrostatic difference
 //! depends on the unknown interface height.
 
+use crate::params::{PhaseConstants, SolverParams};
+use crate::physics::momentum::{bracket_with, BracketContext};
+use crate::physics::pair::{Fields, Own, Pair, PairCore, Sums};
+use crate::physics::viscosity::ViscousPair;
+
 /// η of the limiter β = min(η max(u_L − u_R, 0)/c̄, 1) (Zhang et al. 2017, eq. 19).
 pub const LIMITER_ETA: f64 = 3.0;
 
@@ -66,6 +71,52 @@ pub fn interface_state(l: &Side, r: &Side, dp_diffusion: f64) -> Star {
     Star {
         p: (zr * l.p + zl * r.p + beta * zl * zr * du) * inv,
         u: (zl * l.u + zr * r.u + dp_diffusion) * inv,
+    }
+}
+
+/// The coefficients of the Riemann pair core.
+#[derive(Debug, Clone, Copy)]
+pub struct RiemannPair {
+    /// The viscous part of the bracket (χ is refused with this scheme).
+    pub bracket: BracketContext,
+    /// P_b [Pa], added to p* in the momentum equation.
+    pub background_pressure: f64,
+    /// g [m/s²], for the hydrostatic part removed from (p_L − p_R)_d.
+    pub gravity: f64,
+    pub phases: [PhaseConstants; 2],
+}
+
+impl RiemannPair {
+    pub fn new(params: &SolverParams) -> Self {
+        Self { bracket: BracketContext::new(params), background_pressure: params.background_pressure, gravity: params.gravity, phases: params.phases }
+    }
+}
+
+impl PairCore for RiemannPair {
+    /// dρ_i/dt += 2ρ_i V_j (u_L − u*)(d·∇_iW_ij); bracket 2(p* + P_b)/(ρ_iρ_j) + Π_ij.
+    #[inline(always)]
+    fn bracket(&self, i: &Own, j: &Pair, f: &Fields, s: &mut Sums) -> f64 {
+        // along d = −r_ij/r: d·∇_iW = −F r
+        let r = j.r2.sqrt();
+        let (dx, dz) = (-j.rx / r, -j.rz / r);
+        let rho_bar = 0.5 * (i.rho + j.rho);
+        let dp = if j.same { i.p - j.p + rho_bar * self.gravity * j.rz } else { 0.0 };
+        let (ki, kj) = (&self.phases[i.phase], &self.phases[j.phase]);
+        let l = Side { rho: i.rho, c: i.c, u: i.vx * dx + i.vz * dz, p: i.p };
+        let rr = Side { rho: j.rho, c: f.sound(j.j, j.rho, kj), u: f.p.vx[j.j] * dx + f.p.vz[j.j] * dz, p: j.p };
+        let star = interface_state(&l, &rr, dp);
+        s.drho += 2.0 * i.rho * f.volume[j.j] * (l.u - star.u) * (-j.f * r);
+        let pressure = 2.0 * (star.p + self.background_pressure) / (i.rho * j.rho);
+        let pair = ViscousPair { nu_i: ki.nu, nu_j: kj.nu, rho_i: i.rho, rho_j: j.rho, v_dot_r: j.v_dot_r, r2: j.r2 };
+        bracket_with(&self.bracket, pressure, &pair, || 0.5 * (i.c + f.sound(j.j, j.rho, kj)))
+    }
+
+    fn describe(&self) -> String {
+        format!(
+            "Riemann pair (Zhang, Hu & Adams 2017; Rezavand, Zhang & Hu 2020): p*, u* of the two-phase acoustic Riemann problem, limiter η = {LIMITER_ETA}, hydrostatic part removed within a phase; {}; P_b = {} Pa",
+            self.bracket.describe(),
+            self.background_pressure
+        )
     }
 }
 

@@ -28,8 +28,9 @@
 use crate::kernel::{Wendland, SUPPORT};
 use crate::params::SolverParams;
 use crate::particles::Particles;
-use crate::physics::generalized_wall::{FluidParticle, WallSums};
+use crate::physics::generalized_wall::{add_wall_sums, WallSums};
 use crate::physics::momentum::{bracket_with, BracketContext};
+use crate::physics::pair::{Fields, Own, Sums, WallTerm};
 use crate::physics::riemann::{interface_state, Side};
 use crate::physics::viscosity::ViscousPair;
 
@@ -38,7 +39,7 @@ pub const HEAVY_PHASE: usize = 0;
 
 /// Sum the wall terms of `fi` over its dummy neighbours `walls` (indices into `p`).
 #[inline]
-pub fn riemann_wall_terms(fi: &FluidParticle, walls: &[u32], p: &Particles, params: &SolverParams) -> WallSums {
+pub fn riemann_wall_terms(fi: &Own, walls: &[u32], p: &Particles, params: &SolverParams) -> WallSums {
     let h = params.h;
     let eta2 = params.eta2();
     let r_max2 = SUPPORT * SUPPORT * h * h;
@@ -77,6 +78,26 @@ pub fn riemann_wall_terms(fi: &FluidParticle, walls: &[u32], p: &Particles, para
     s
 }
 
+/// The mirrored walls of the Riemann scheme.
+#[derive(Debug, Clone, Copy)]
+pub struct MirrorWalls<'a> {
+    pub params: &'a SolverParams,
+}
+
+impl MirrorWalls<'_> {
+    /// What the walls are, for a scheme's description.
+    pub fn describe() -> String {
+        "mirrored walls through the fluid's Riemann problem (Zhang, Hu & Adams 2017, §3.3), Adami dummy layers".to_string()
+    }
+}
+
+impl WallTerm for MirrorWalls<'_> {
+    #[inline(always)]
+    fn add(&self, i: &Own, walls: &[u32], f: &Fields, s: &mut Sums) {
+        add_wall_sums(&riemann_wall_terms(i, walls, f.p, self.params), s);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -97,7 +118,7 @@ mod tests {
             }
         }
         let walls: Vec<u32> = (1..p.len() as u32).collect();
-        let fi = FluidParticle { x: 0.0, z: 0.5 * dx, vx: 0.0, vz: 0.0, rho: 1000.0, p: 500.0, m: 1000.0 * dx * dx, c: 20.0, phase: 0 };
+        let fi = Own { i: 0, x: 0.0, z: 0.5 * dx, vx: 0.0, vz: 0.0, rho: 1000.0, p: 500.0, m: 1000.0 * dx * dx, c: 20.0, phase: 0 };
         let s = riemann_wall_terms(&fi, &walls, &p, &params);
         assert_eq!(s.drho, 0.0);
         assert!(s.ax.abs() < 1e-9 * s.az.abs(), "{s:?}");

@@ -156,6 +156,39 @@ impl InterfaceFields {
     }
 }
 
+/// The CSF body force of a scheme (eq. 20): σ and, when density-scaled, the
+/// density ½(ρ_0,l + ρ_0,g) that replaces ρ_i.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Csf {
+    /// σ [N/m].
+    pub sigma: f64,
+    /// ½(ρ_0,l + ρ_0,g) [kg/m³] with the density scaling; None: ρ_i.
+    pub rho_scaled: Option<f64>,
+}
+
+impl Csf {
+    /// The term, or None when σ = 0.
+    pub fn from_params(params: &crate::params::SolverParams) -> Option<Self> {
+        let st = &params.surface_tension;
+        (st.sigma > 0.0).then(|| Self { sigma: st.sigma, rho_scaled: st.density_scaled.then(|| 0.5 * (params.phases[0].rho0 + params.phases[1].rho0)) })
+    }
+
+    /// The acceleration (x, z) [m/s²] of fluid particle i of density `rho_i`.
+    #[inline(always)]
+    pub fn acceleration(&self, f: &InterfaceFields, i: usize, rho_i: f64) -> (f64, f64) {
+        f.acceleration(i, self.rho_scaled.unwrap_or(rho_i), self.sigma)
+    }
+
+    /// What the force is, for a scheme's description.
+    pub fn describe(&self) -> String {
+        let rho = match self.rho_scaled {
+            Some(r) => format!("density-scaled, ρ = {r} kg/m³"),
+            None => "per particle ρ_i".to_string(),
+        };
+        format!("CSF surface tension (Morris 2000; eqs. 9–20), σ = {} N/m, {rho}", self.sigma)
+    }
+}
+
 impl crate::memory::HeapBytes for InterfaceFields {
     fn heap_bytes(&self) -> usize {
         use crate::memory::vec_bytes;
