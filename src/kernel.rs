@@ -40,19 +40,40 @@ impl Wendland {
     /// Gradient factor F(r, h) [1/m⁴] such that ∇_i W_ij = F · (r_i − r_j).
     #[inline(always)]
     pub fn grad_factor(r: f64, h: f64) -> f64 {
-        let q = r / h;
-        if q >= SUPPORT {
-            return 0.0;
-        }
-        let a = 1.0 - 0.5 * q;
-        let h2 = h * h;
-        -35.0 / (4.0 * PI * h2 * h2) * a * a * a
+        GradFactor::new(h).at(r)
     }
 
     /// dW/dr [1/m³].
     #[inline(always)]
     pub fn dw_dr(r: f64, h: f64) -> f64 {
         Self::grad_factor(r, h) * r
+    }
+}
+
+/// F(r, h) of [`Wendland::grad_factor`] at a fixed h, its prefactor −35/(4πh⁴)
+/// computed once (bit-identical: the same operations in the same order).
+#[derive(Debug, Clone, Copy)]
+pub struct GradFactor {
+    h: f64,
+    prefactor: f64,
+}
+
+impl GradFactor {
+    #[inline(always)]
+    pub fn new(h: f64) -> Self {
+        let h2 = h * h;
+        Self { h, prefactor: -35.0 / (4.0 * PI * h2 * h2) }
+    }
+
+    /// F(r) [1/m⁴].
+    #[inline(always)]
+    pub fn at(&self, r: f64) -> f64 {
+        let q = r / self.h;
+        if q >= SUPPORT {
+            return 0.0;
+        }
+        let a = 1.0 - 0.5 * q;
+        self.prefactor * a * a * a
     }
 }
 

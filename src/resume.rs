@@ -43,6 +43,9 @@ pub struct LoopState {
     /// The relaxation before t = 0, if the case asks for one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub relax: Option<crate::relax::RelaxSummary>,
+    /// Steps per limit that set Δt (absent, zero, in a checkpoint written before it existed).
+    #[serde(default)]
+    pub dt_limited_by: crate::timestep::DtLimitCounts,
 }
 
 /// A checkpoint's state, as written (borrowing the run's).

@@ -181,6 +181,7 @@ impl<'a> Session<'a> {
             // the relaxation's wall time counts towards the run's
             wall_s: if relax.is_some() { relax_start.elapsed().as_secs_f64() } else { 0.0 },
             relax,
+            dt_limited_by: Default::default(),
         };
         Ok(Self::assemble(case, opts, params, p, integ, frames, state))
     }
@@ -242,7 +243,9 @@ impl<'a> Session<'a> {
         while self.integ.t < t_end - eps_t {
             let (p, integ, params, st) = (&mut self.p, &mut self.integ, &self.params, &mut self.state);
             let t_out = (st.next_frame as f64 * interval).min(t_end);
-            let ts = integ.advance(p, params, t_out - integ.t);
+            let dt_cap = t_out - integ.t;
+            let ts = integ.advance(p, params, dt_cap);
+            st.dt_limited_by.count(&ts, dt_cap);
             let dt0 = *st.dt_first.get_or_insert(ts.dt);
             st.dt_min = st.dt_min.min(ts.dt);
             st.dt_max = st.dt_max.max(ts.dt);
@@ -300,6 +303,7 @@ impl<'a> Session<'a> {
             neighbours_mean: integ.nl.mean_neighbours(),
             max_speed_end: p.max_fluid_speed(),
             relax: self.state.relax,
+            dt_limited_by: self.state.dt_limited_by,
         }
     }
 }

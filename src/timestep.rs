@@ -13,6 +13,7 @@ use crate::physics::eos::sound_speed;
 use crate::physics::surface_tension::capillary_time_step;
 use crate::rates::Rate;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// Viscous-diffusion coefficient C_ν of the Δt limit C_ν h²/ν.
 ///
@@ -46,6 +47,54 @@ pub struct TimeStep {
     pub dt_diffusion: f64,
 }
 
+impl TimeStep {
+    /// The limit that set [`TimeStep::dt`] (the first of equal ones in the order
+    /// CFL, force, viscous, capillary, diffusion).
+    pub fn binding(&self) -> DtLimit {
+        let limits = [(self.dt_cfl, DtLimit::Cfl), (self.dt_force, DtLimit::Force), (self.dt_visc, DtLimit::Viscous), (self.dt_capillary, DtLimit::Capillary), (self.dt_diffusion, DtLimit::Diffusion)];
+        limits.iter().find(|(t, _)| *t == self.dt).map_or(DtLimit::Cfl, |(_, l)| *l)
+    }
+}
+
+/// One of the Δt limits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DtLimit {
+    Cfl,
+    Force,
+    Viscous,
+    Capillary,
+    Diffusion,
+}
+
+/// How many steps each limit set Δt, and how many an output time (or the end
+/// time) cut shorter than every limit (recorded in run.json as `dt_limited_by`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct DtLimitCounts {
+    pub cfl: u64,
+    pub force: u64,
+    pub viscous: u64,
+    pub capillary: u64,
+    pub diffusion: u64,
+    pub output: u64,
+}
+
+impl DtLimitCounts {
+    /// Count one step whose limits were `ts` and whose Δt was capped at `dt_cap` [s].
+    pub fn count(&mut self, ts: &TimeStep, dt_cap: f64) {
+        if dt_cap < ts.dt {
+            self.output += 1;
+            return;
+        }
+        *match ts.binding() {
+            DtLimit::Cfl => &mut self.cfl,
+            DtLimit::Force => &mut self.force,
+            DtLimit::Viscous => &mut self.viscous,
+            DtLimit::Capillary => &mut self.capillary,
+            DtLimit::Diffusion => &mut self.diffusion,
+        } += 1;
+    }
+}
+
 /// Compute Δt from the state and its rates. The minimum is exact (no rounding),
 /// so the parallel reduction is deterministic.
 pub fn time_step(p: &Particles, rates: &[Rate], params: &SolverParams) -> TimeStep {
@@ -74,4 +123,21 @@ pub fn time_step(p: &Particles, rates: &[Rate], params: &SolverParams) -> TimeSt
     let dt_force = params.cfl * force;
     let dt = dt_cfl.min(dt_force).min(dt_visc).min(dt_cap).min(dt_diffusion);
     TimeStep { dt, dt_cfl, dt_force, dt_visc, dt_capillary: dt_cap, dt_diffusion }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_the_binding_limit_or_the_output_cap() {
+        let inf = f64::INFINITY;
+        let ts = TimeStep { dt: 2e-4, dt_cfl: 3e-4, dt_force: 2e-4, dt_visc: inf, dt_capillary: inf, dt_diffusion: inf };
+        assert_eq!(ts.binding(), DtLimit::Force);
+        let mut c = DtLimitCounts::default();
+        c.count(&ts, 1.0);
+        c.count(&ts, 1e-4);
+        c.count(&TimeStep { dt: 3e-4, dt_force: 4e-4, ..ts }, 1.0);
+        assert_eq!(c, DtLimitCounts { cfl: 1, force: 1, output: 1, ..Default::default() });
+    }
 }

@@ -13,11 +13,16 @@
 //! arrays, the integrator's buffers, the neighbour lists with their cell list and
 //! the interface fields [B].
 //!
+//! `--cases` ([`cases`]) times whole runs of shipped cases instead, as child
+//! processes, with a peer code's command beside them.
+//!
 //! Timing ([`timing`]): per thread count [`WARMUP_STEPS`] untimed steps, then
 //! [`WINDOWS`] windows of at least [`MIN_STEPS`] steps and [`MIN_SECONDS`] of wall
 //! time each, the thread counts' windows interleaved (1, 2, 1, 2, …); the
 //! fastest window of each is reported. Set-up is not timed.
 
+pub mod cases;
+pub mod cases_report;
 pub mod count;
 pub mod criteria;
 pub mod machine;

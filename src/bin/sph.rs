@@ -3,7 +3,9 @@
 //! `sph run [CASE.toml] --resume DIR [--set k=v ...]` (the same case and overrides;
 //! without CASE the case is the checkpoint's).
 //! Measure throughput: `sph bench [--particles N,...] [--threads T,...] [--case FILE]
-//! [--pysph] [--report DIR] [--json] [--steps N]` (`twophase_sph::bench`).
+//! [--pysph] [--report DIR] [--json] [--steps N]`; whole runs of the shipped cases:
+//! `sph bench --cases [--threads T,...] [--rounds R] [--pysph-cmd CMD] [--report DIR]`
+//! (`twophase_sph::bench`).
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -84,6 +86,18 @@ enum Cmd {
         /// across the thread counts, the fastest reported).
         #[arg(long)]
         steps: Option<usize>,
+        /// Time whole runs of the shipped cases instead (`sph run` as a child
+        /// process, rounds interleaved; with --report: DIR/performance/cases.*).
+        #[arg(long)]
+        cases: bool,
+        /// Rounds of --cases (the fastest is reported).
+        #[arg(long, default_value_t = twophase_sph::bench::cases::DEFAULT_ROUNDS)]
+        rounds: usize,
+        /// With --cases: PySPH's command to time beside the dam break, e.g.
+        /// "pysph run dam_break_2d --tf 0.7" (run with OMP_NUM_THREADS = threads
+        /// and, above 1 thread, --openmp).
+        #[arg(long, value_name = "CMD")]
+        pysph_cmd: Option<String>,
     },
 }
 
@@ -143,6 +157,43 @@ fn bench(a: &BenchArgs) -> Result<(), SphError> {
     if let Some(dir) = &a.report {
         twophase_sph::bench::report::write(dir, &Report { machine: &machine, rows: &rows, pysph: &pysph })?;
         eprintln!("wrote {}", dir.join("performance").display());
+    }
+    Ok(())
+}
+
+/// `sph bench --cases`: whole runs of the shipped cases (and PySPH's command).
+fn bench_cases(a: &BenchArgs, rounds: usize, pysph_cmd: Option<String>) -> Result<(), SphError> {
+    use twophase_sph::bench::cases::{time_cases, CasesSpec, Peer, DEFAULT_CASES};
+    use twophase_sph::bench::cases_report::{write, CasesReport};
+    let machine = Machine::now();
+    let peer_case = "dam_break_pysph";
+    let peer = pysph_cmd.map(|c| Peer { name: "PySPH 1.0b2".into(), case: peer_case.into(), command: c.split_whitespace().map(String::from).collect(), parallel_flag: "--openmp".into() });
+    let exe = std::env::current_exe().map_err(|e| SphError::Usage(format!("cannot find the sph binary: {e}")))?;
+    let scratch = std::env::temp_dir().join(format!("sph_bench_cases_{}", std::process::id()));
+    let has_peer = peer.is_some();
+    let spec = CasesSpec { cases: DEFAULT_CASES.to_vec(), threads: a.threads.clone(), rounds, exe, peer, scratch: scratch.clone() };
+    println!("# {} cores, {}, load average {:.2} {:.2} {:.2}", machine.cores, machine.cpu_model, machine.load_before[0], machine.load_before[1], machine.load_before[2]);
+    println!("{:>20} {:>12} {:>7} {:>5} {:>9} {:>8} {:>8} {:>8} {:>10}", "case", "code", "threads", "round", "wall [s]", "user [s]", "sys [s]", "steps", "vol. csw");
+    let runs = time_cases(&spec, |r| {
+        println!(
+            "{:>20} {:>12} {:>7} {:>5} {:>9.2} {:>8.2} {:>8.2} {:>8} {:>10}",
+            r.case,
+            r.code,
+            r.threads,
+            r.round,
+            r.usage.wall_s,
+            r.usage.user_s,
+            r.usage.sys_s,
+            r.steps.map_or("–".into(), |s| s.to_string()),
+            r.usage.voluntary
+        )
+    });
+    let _ = std::fs::remove_dir_all(&scratch);
+    let runs = runs?;
+    if let Some(dir) = &a.report {
+        let load_after = twophase_sph::bench::machine::load_average();
+        write(dir, &CasesReport { machine: &machine, load_after, rounds, runs: &runs, peer_case: has_peer.then_some(peer_case) })?;
+        eprintln!("wrote {}", dir.join("performance/cases.md").display());
     }
     Ok(())
 }
@@ -275,9 +326,14 @@ fn main() -> ExitCode {
         Cmd::Run { case, out, resume, checkpoint_steps, checkpoint_seconds, sets, threads, no_vtu, quiet } => {
             set_threads(threads).and_then(|_| run(RunArgs { case, out, resume, sets, checkpoint_steps, checkpoint_seconds, no_vtu, quiet }))
         }
-        Cmd::Bench { particles, threads, case, pysph, pysph_case, report, json, steps } => {
+        Cmd::Bench { particles, threads, case, pysph, pysph_case, report, json, steps, cases, rounds, pysph_cmd } => {
             let pysph = pysph.then_some(pysph_case);
-            bench(&bench_args(BenchCli { particles, threads, case, pysph, report, json, steps }))
+            let a = bench_args(BenchCli { particles, threads, case, pysph, report, json, steps });
+            if cases {
+                bench_cases(&a, rounds, pysph_cmd)
+            } else {
+                bench(&a)
+            }
         }
     };
     match res {

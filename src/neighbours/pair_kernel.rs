@@ -6,7 +6,7 @@
 //! (same functions, same arguments), so results do not change.
 
 use super::NeighbourList;
-use crate::kernel::{Wendland, SUPPORT};
+use crate::kernel::{GradFactor, Wendland, SUPPORT};
 use crate::memory::{vec_bytes, HeapBytes};
 use crate::particles::Particles;
 use rayon::prelude::*;
@@ -35,15 +35,16 @@ impl PairKernel {
             let r2 = rx * rx + rz * rz;
             (r2 < r_max2).then(|| r2.sqrt())
         };
+        let grad = GradFactor::new(h);
         self.f.resize(items.len(), 0.0);
         if with_w {
             self.w.resize(items.len(), 0.0);
             (&mut self.f, &mut self.w).into_par_iter().enumerate().for_each(|(k, (f, w))| {
-                (*f, *w) = r_of(k).map_or((0.0, 0.0), |r| (Wendland::grad_factor(r, h), Wendland::w(r, h)));
+                (*f, *w) = r_of(k).map_or((0.0, 0.0), |r| (grad.at(r), Wendland::w(r, h)));
             });
         } else {
             self.w.clear();
-            self.f.par_iter_mut().enumerate().for_each(|(k, f)| *f = r_of(k).map_or(0.0, |r| Wendland::grad_factor(r, h)));
+            self.f.par_iter_mut().enumerate().for_each(|(k, f)| *f = r_of(k).map_or(0.0, |r| grad.at(r)));
         }
     }
 

@@ -45,6 +45,10 @@ pub struct RunSummary {
     /// The relaxation before t = 0 (`numerics.relax_time`), if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub relax: Option<crate::relax::RelaxSummary>,
+    /// Steps per limit that set Δt: CFL, force, viscous, capillary, diffusion, or
+    /// an output time (absent, zero, in a run.json written before it existed).
+    #[serde(default)]
+    pub dt_limited_by: crate::timestep::DtLimitCounts,
 }
 
 impl RunSummary {
