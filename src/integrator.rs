@@ -15,13 +15,13 @@
 use crate::neighbours::reorder::CellOrder;
 use crate::neighbours::{NeighbourList, NeighbourState, PairKernel};
 use crate::params::{SolverParams, WallModel};
-use crate::particles::{fluid_volumes, Particles, ReorderScratch};
+use crate::particles::{Particles, ReorderScratch};
 use crate::physics::generalized_wall::GeneralizedWalls;
 use crate::physics::eos::tait_pressure;
 use crate::physics::shepard::density_filter;
 use crate::physics::surface_tension::{InterfaceFields, Pairs};
 use crate::scheme::Scheme;
-use crate::rates::{concentration_norms, evaluate_with, needs_kernel_values, sound_speeds, update_pressure, AuxFields, Rate};
+use crate::rates::{concentration_norms, evaluate_with, needs_kernel_values, needs_pair_kernel, particle_fields, AuxFields, Rate};
 use crate::timestep::{time_step, TimeStep};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -158,19 +158,19 @@ impl Integrator {
     /// the Adami wall model, the dummy-particle pressures, before the force pass).
     pub fn eval(&mut self, p: &mut Particles, params: &SolverParams) {
         self.nl.update(p);
-        update_pressure(p, params);
+        particle_fields(p, params, &mut self.volume, &mut self.sound);
         if params.wall_model == WallModel::Adami {
             self.walls.update(p, &self.nl, params);
         }
-        fluid_volumes(p, &mut self.volume);
-        self.kernel.compute(p, &self.nl, params.h, needs_kernel_values(params));
+        if needs_pair_kernel(params) {
+            self.kernel.compute(p, &self.nl, params.h, needs_kernel_values(params));
+        }
         let pairs = Pairs { p, nl: &self.nl, kernel: &self.kernel, volume: &self.volume };
         let st = &params.surface_tension;
         if st.sigma > 0.0 {
             self.interface.compute_with(&pairs, params.h, st.curvature_correction);
         }
         concentration_norms(&pairs, params, &mut self.conc_norm);
-        sound_speeds(p, params, &mut self.sound);
         let aux = AuxFields { walls: &self.walls, interface: Some(&self.interface), conc_norm: &self.conc_norm, sound: &self.sound };
         if self.scheme.params != *params {
             self.scheme = Scheme::resolve(params);
@@ -202,7 +202,7 @@ impl Integrator {
             }
         }
         self.eval(p, params);
-        let ts = time_step(p, &self.rates, params);
+        let ts = time_step(p, &self.rates, &self.sound, params);
         let dt = ts.dt.min(dt_cap);
         let half = 0.5 * dt;
         let conc = params.concentration.active;
@@ -277,7 +277,7 @@ impl Integrator {
     fn advance_concentration_only(&mut self, p: &mut Particles, params: &SolverParams, dt_cap: f64) -> TimeStep {
         let n = p.n_fluid;
         self.eval(p, params);
-        let ts = time_step(p, &self.rates, params);
+        let ts = time_step(p, &self.rates, &self.sound, params);
         let dt = ts.dt.min(dt_cap);
         self.x0.copy_from_slice(&p.x[..n]);
         self.z0.copy_from_slice(&p.z[..n]);

@@ -8,7 +8,7 @@
 //! (`physics::pair`) and shared by every term. Each particle writes only its own
 //! rates, in neighbour order, so results are bit-identical on any thread count.
 
-use crate::neighbours::{NeighbourList, PairKernel};
+use crate::neighbours::NeighbourList;
 use crate::params::{SchemeKind, SolverParams, WallModel};
 use crate::particles::Particles;
 use crate::physics::concentration::{self, ConcentrationForm};
@@ -45,6 +45,32 @@ pub fn update_pressure(p: &mut Particles, params: &SolverParams) {
     p.p[..n].par_iter_mut().enumerate().for_each(|(i, pi)| {
         *pi = tait_pressure(rho[i], &params.phases[phase[i].fluid_index()]);
     });
+}
+
+/// The per-particle fields of one evaluation in one pass over the fluid
+/// particles: the pressures (24) into `p.p`, the volumes V_i = m_i/ρ_i into
+/// `volume` and, when [`needs_sound_speeds`], c_i into `sound` (left empty
+/// otherwise) — the values of [`update_pressure`], `particles::fluid_volumes` and
+/// [`sound_speeds`], one parallel region instead of three.
+pub fn particle_fields(p: &mut Particles, params: &SolverParams, volume: &mut Vec<f64>, sound: &mut Vec<f64>) {
+    let n = p.n_fluid;
+    volume.resize(n, 0.0);
+    sound.clear();
+    let (rho, mass, phase) = (&p.rho[..n], &p.mass[..n], &p.phase[..n]);
+    let k = |i: usize| &params.phases[phase[i].fluid_index()];
+    if needs_sound_speeds(params) {
+        sound.resize(n, 0.0);
+        (&mut p.p[..n], &mut volume[..], &mut sound[..]).into_par_iter().enumerate().for_each(|(i, (pi, v, c))| {
+            *pi = tait_pressure(rho[i], k(i));
+            *v = mass[i] / rho[i];
+            *c = sound_speed(rho[i], k(i));
+        });
+    } else {
+        (&mut p.p[..n], &mut volume[..]).into_par_iter().enumerate().for_each(|(i, (pi, v))| {
+            *pi = tait_pressure(rho[i], k(i));
+            *v = mass[i] / rho[i];
+        });
+    }
 }
 
 /// Whether the force pass needs the sound speed of every particle (artificial
@@ -108,13 +134,21 @@ pub fn needs_kernel_values(params: &SolverParams) -> bool {
     params.surface_tension.sigma > 0.0
 }
 
+/// Whether a pass before the force pass reads the pairs' F and W from
+/// `neighbours::PairKernel` (the surface tension's and the concentration
+/// normalisation's; the force pass computes its own).
+pub fn needs_pair_kernel(params: &SolverParams) -> bool {
+    let c = &params.concentration;
+    needs_kernel_values(params) || (c.active && c.normalise && c.form == ConcentrationForm::Consistent)
+}
+
 /// Evaluate all rates given the auxiliary fields of this state, with the terms of
 /// `scheme`: one fused gather pass, generic over the pair core and the wall model
 /// so that the choice is made once per evaluation, not per pair.
 pub fn evaluate_with(pairs: &Pairs, aux: &AuxFields, scheme: &Scheme, out: &mut Vec<Rate>) {
-    let Pairs { p, nl, kernel, volume } = *pairs;
+    let Pairs { p, nl, volume, .. } = *pairs;
     let fields = Fields { p, volume, sound: aux.sound, conc_norm: aux.conc_norm, interface: aux.interface.filter(|_| scheme.csf.is_some()) };
-    let pass = Pass { nl, kernel, fields, scheme };
+    let pass = Pass { nl, fields, scheme };
     out.resize(p.n_fluid, Rate::default());
     let params = &scheme.params;
     let adami = AdamiWalls { params, states: aux.walls };
@@ -129,26 +163,25 @@ pub fn evaluate_with(pairs: &Pairs, aux: &AuxFields, scheme: &Scheme, out: &mut 
     }
 }
 
-/// What the fused pass reads.
+/// What the fused pass reads (it computes each pair's F itself, as
+/// `neighbours::PairKernel` does, rather than reading it back from memory).
 struct Pass<'a> {
     nl: &'a NeighbourList,
-    kernel: &'a PairKernel,
     fields: Fields<'a>,
     scheme: &'a Scheme,
 }
 
 impl Pass<'_> {
     fn run<C: PairCore, W: WallTerm>(&self, core: &C, walls: &W, out: &mut [Rate]) {
-        let Self { nl, kernel, fields, scheme } = self;
+        let Self { nl, fields, scheme } = self;
         let phases = &scheme.params.phases;
         out.par_iter_mut().enumerate().for_each(|(i, rate)| {
             let own = fields.own(i, phases);
             let mut s = Sums::default();
-            for (&j, &f) in nl.fluid(i).iter().zip(kernel.f(nl, i)) {
-                if f == 0.0 {
-                    continue; // skin (|r_ij| ≥ 2h)
-                }
-                let pair = fields.pair(&own, j as usize, f);
+            for &j in nl.fluid(i) {
+                let Some(pair) = fields.pair(&own, j as usize, &scheme.grad, scheme.r_max2) else {
+                    continue;
+                };
                 // momentum (6): −m_j B_ij ∇_iW_ij, B_ij from the scheme's core
                 let bracket = core.bracket(&own, &pair, fields, &mut s);
                 scheme.terms.add(&own, &pair, fields, &mut s);

@@ -13,6 +13,7 @@
 //! A new pair term is one file implementing `physics::pair::PairTerm` and one
 //! entry in [`PairTerms`] and [`Scheme::resolve`].
 
+use crate::kernel::{GradFactor, SUPPORT};
 use crate::params::{ConcentrationForm, SchemeKind, SolverParams, WallModel};
 use crate::physics::concentration::{compression, SoluteFlux};
 use crate::physics::density_diffusion::DeltaSph;
@@ -64,6 +65,9 @@ pub struct Scheme {
     /// h [m] and η² [m²] of the CFL viscous-speed term.
     pub h: f64,
     pub eta2: f64,
+    /// The kernel gradient factor F and the support radius² (2h)² [m²].
+    pub grad: GradFactor,
+    pub r_max2: f64,
     /// The parameters resolved (the Adami wall forms read them).
     pub params: SolverParams,
 }
@@ -90,6 +94,8 @@ impl Scheme {
             xsph: params.xsph,
             h: params.h,
             eta2: params.eta2(),
+            grad: GradFactor::new(params.h),
+            r_max2: (SUPPORT * params.h) * (SUPPORT * params.h),
             params: *params,
         }
     }

@@ -95,9 +95,10 @@ impl DtLimitCounts {
     }
 }
 
-/// Compute Δt from the state and its rates. The minimum is exact (no rounding),
-/// so the parallel reduction is deterministic.
-pub fn time_step(p: &Particles, rates: &[Rate], params: &SolverParams) -> TimeStep {
+/// Compute Δt from the state and its rates; `sound` holds c_i [m/s] of this state
+/// when the evaluation computed them (`rates::sound_speeds`; empty: computed here).
+/// The minimum is exact (no rounding), so the parallel reduction is deterministic.
+pub fn time_step(p: &Particles, rates: &[Rate], sound: &[f64], params: &SolverParams) -> TimeStep {
     let h = params.h;
     let dt_diffusion = diffusion_time_step(h, params.max_diffusivity());
     if params.concentration.fixed_particles {
@@ -108,7 +109,7 @@ pub fn time_step(p: &Particles, rates: &[Rate], params: &SolverParams) -> TimeSt
         .into_par_iter()
         .map(|i| {
             let k = &params.phases[p.phase[i].fluid_index()];
-            let c = sound_speed(p.rho[i], k);
+            let c = if sound.is_empty() { sound_speed(p.rho[i], k) } else { sound[i] };
             let r = &rates[i];
             let a = (r.ax * r.ax + r.az * r.az).sqrt();
             let t_cfl = h / (c + r.visc_speed);

@@ -6,6 +6,7 @@
 //! momentum bracket, eqs. 5–8 or their Riemann form), [`PairTerm`] (an optional
 //! pair sum: δ-SPH, the solute flux (23), XSPH) or [`WallTerm`] (a wall model).
 
+use crate::kernel::GradFactor;
 use crate::params::PhaseConstants;
 use crate::particles::Particles;
 use crate::physics::eos::sound_speed;
@@ -35,17 +36,25 @@ impl Fields<'_> {
         Own { i, x: p.x[i], z: p.z[i], vx: p.vx[i], vz: p.vz[i], rho: p.rho[i], p: p.p[i], m: p.mass[i], c, phase }
     }
 
-    /// Neighbour j of `i` with kernel gradient factor `f` [1/m⁴].
+    /// Neighbour j of `i` if it lies within the support (|r_ij|² < `r_max2` and
+    /// F ≠ 0), with F from `grad` (the values `neighbours::PairKernel` holds).
     #[inline(always)]
-    pub fn pair(&self, i: &Own, j: usize, f: f64) -> Pair {
+    pub fn pair(&self, i: &Own, j: usize, grad: &GradFactor, r_max2: f64) -> Option<Pair> {
         let p = self.p;
         let rx = i.x - p.x[j];
         let rz = i.z - p.z[j];
         let r2 = rx * rx + rz * rz;
+        if r2 >= r_max2 {
+            return None; // skin (|r_ij| ≥ 2h)
+        }
+        let f = grad.at(r2.sqrt());
+        if f == 0.0 {
+            return None;
+        }
         let (gx, gz) = (f * rx, f * rz);
         let (vx, vz) = (i.vx - p.vx[j], i.vz - p.vz[j]);
         let phase = p.phase[j].fluid_index();
-        Pair {
+        Some(Pair {
             j,
             rx,
             rz,
@@ -62,7 +71,7 @@ impl Fields<'_> {
             m: p.mass[j],
             phase,
             same: phase == i.phase,
-        }
+        })
     }
 
     /// c_j [m/s] of fluid particle j at density `rho` [kg/m³], phase constants `k`.
