@@ -74,6 +74,10 @@ pub struct Particles {
     /// re-sorts fluid particles by cell; frames are written in this order).
     #[serde(default)]
     pub id: Vec<u32>,
+    /// Per wall particle (index k − n_fluid): free-slip (no viscous stress).
+    /// Empty (all no-slip) in a checkpoint written before it existed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub wall_slip: Vec<bool>,
 }
 
 impl Particles {
@@ -92,7 +96,20 @@ impl Particles {
     }
     /// Append a wall particle with its unit normal pointing into the fluid.
     pub fn push_wall(&mut self, x: f64, z: f64, nx: f64, nz: f64) {
+        self.push_wall_slip(x, z, nx, nz, false);
+    }
+    /// Append a wall particle, free-slip when `slip` (see [`Particles::wall_slip`]).
+    pub fn push_wall_slip(&mut self, x: f64, z: f64, nx: f64, nz: f64, slip: bool) {
         self.push_raw(x, z, 0.0, 0.0, Phase::Wall, nx, nz);
+        if slip || !self.wall_slip.is_empty() {
+            self.wall_slip.resize(self.len() - self.n_fluid - 1, false);
+            self.wall_slip.push(slip);
+        }
+    }
+    /// Whether wall particle k (an index into the arrays, ≥ n_fluid) is free-slip.
+    #[inline(always)]
+    pub fn is_slip(&self, k: usize) -> bool {
+        self.wall_slip.get(k - self.n_fluid).copied().unwrap_or(false)
     }
     #[allow(clippy::too_many_arguments)]
     fn push_raw(&mut self, x: f64, z: f64, rho: f64, mass: f64, phase: Phase, nx: f64, nz: f64) {
@@ -159,6 +176,7 @@ impl Particles {
             nz: take(&self.nz),
             n_fluid: self.n_fluid,
             id: (0..self.id.len() as u32).collect(),
+            wall_slip: self.wall_slip.clone(),
         }
     }
 

@@ -213,3 +213,19 @@ fn unknown_wall_strength_and_lattice_and_staggered_adami() {
     assert_eq!((sq.n_fluid, st.n_fluid), (200, 200 + 19 * 9));
     assert_eq!(st.mass[0], 0.5 * sq.mass[0]);
 }
+
+#[test]
+fn free_slip_segments_exist_and_need_adami_walls() {
+    let slip = |list: &str| BASE.replace("[[wall]]\npoints = [[0.0, 1.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]", &format!("[[wall]]\npoints = [[0.0, 1.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]\nfree_slip = {list}"));
+    assert_names(&err(&slip("[0, 3]"), &["numerics.wall_model=adami"]), "wall[0].free_slip", &["segment 3 does not exist", "3 segments"]);
+    assert_names(&err(&slip("[0, 2]"), &[]), "wall[0].free_slip", &["wall_model", "adami"]);
+    let c = parse_case(&slip("[0, 2]"), "case.toml", &["numerics.wall_model=adami".to_string()]).unwrap();
+    let s = build(&c, "case.toml").unwrap();
+    let p = &s.particles;
+    // the dummies behind the side walls (x < 0, x > 1) are free-slip, those under the floor and in its corners not
+    for k in p.n_fluid..p.len() {
+        let side = (p.x[k] < 0.0 || p.x[k] > 1.0) && p.z[k] > 0.0;
+        assert_eq!(p.is_slip(k), side, "dummy {k} at ({}, {})", p.x[k], p.z[k]);
+    }
+    assert!((p.n_fluid..p.len()).any(|k| p.is_slip(k)));
+}

@@ -221,6 +221,12 @@ pub struct WallLine {
     /// Side of the fluid. Default "left".
     #[serde(default)]
     pub fluid_side: Side,
+    /// Segments (0: points[0] → points[1], …) that are free-slip: no viscous
+    /// stress on the fluid (the Adami walls' Cleary term left out; artificial
+    /// viscosity and pressure kept). Default none: every segment no-slip.
+    /// Adami walls only; a corner dummy is free-slip only if both its segments are.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub free_slip: Vec<usize>,
 }
 
 /// Numerical parameters. Only `dx` is required.

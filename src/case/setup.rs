@@ -10,7 +10,7 @@
 //! model (`physics::generalized_wall`).
 
 use super::hexagonal;
-use super::schema::{Case, FluidBlock, FluidPhase, Shape, Side};
+use super::schema::{Case, FluidBlock, FluidPhase, Shape, Side, WallLine};
 use super::validate::block_bbox;
 use crate::error::{Result, SphError};
 use crate::params::{Lattice, PhaseConstants, SchemeKind, SolverParams, WallModel, WallParams, WallStrength};
@@ -295,7 +295,7 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
             let band = DummyBand { dx, layers: dummy_layers(params.h, dx) };
             let mut dummies = Vec::new();
             for (k, wl) in case.wall.iter().enumerate() {
-                add_dummy_band(&mut dummies, &wl.points, wl.fluid_side, band, file, k)?;
+                add_dummy_band(&mut dummies, wl, band, file, k)?;
             }
             push_dummies(&mut particles, &dummies, dx);
         }
@@ -383,6 +383,8 @@ struct Dummy {
     z: f64,
     nx: f64,
     nz: f64,
+    /// Free-slip (its segment's, or both segments' at a corner).
+    slip: bool,
 }
 
 /// Unit tangent and unit normal (to the fluid side `sign`) of segment s.
@@ -405,7 +407,9 @@ fn segment_frame(pts: &[[f64; 2]], s: usize, sign: f64) -> ((f64, f64), (f64, f6
 /// bands overlap and [`push_dummies`] drops the duplicates. An open polyline's
 /// band is continued `layers` positions past each end, so a fluid particle at the
 /// end still sees a full band.
-fn add_dummy_band(out: &mut Vec<Dummy>, pts: &[[f64; 2]], side: Side, band: DummyBand, file: &str, k: usize) -> Result<()> {
+fn add_dummy_band(out: &mut Vec<Dummy>, wl: &WallLine, band: DummyBand, file: &str, k: usize) -> Result<()> {
+    let (pts, side) = (&wl.points[..], wl.fluid_side);
+    let slip = |s: usize| wl.free_slip.contains(&s);
     let closed = pts.len() > 2 && pts[0] == pts[pts.len() - 1];
     let sign = match side {
         Side::Left => 1.0,
@@ -426,7 +430,7 @@ fn add_dummy_band(out: &mut Vec<Dummy>, pts: &[[f64; 2]], side: Side, band: Dumm
             let d = depth(row);
             for q in q_lo..q_hi {
                 let u = (q as f64 + 0.5) * ds;
-                out.push(Dummy { x: a[0] + u * tx - d * nx, z: a[1] + u * tz - d * nz, nx, nz });
+                out.push(Dummy { x: a[0] + u * tx - d * nx, z: a[1] + u * tz - d * nz, nx, nz, slip: slip(s) });
             }
         }
     }
@@ -449,7 +453,7 @@ fn add_dummy_band(out: &mut Vec<Dummy>, pts: &[[f64; 2]], side: Side, band: Dumm
         for r1 in 0..layers {
             for r2 in 0..layers {
                 let (d1, d2) = (depth(r1), depth(r2));
-                out.push(Dummy { x: v[0] - d1 * pnx - d2 * qnx, z: v[1] - d1 * pnz - d2 * qnz, nx: ux / l, nz: uz / l });
+                out.push(Dummy { x: v[0] - d1 * pnx - d2 * qnx, z: v[1] - d1 * pnz - d2 * qnz, nx: ux / l, nz: uz / l, slip: slip(prev) && slip(s) });
             }
         }
     }
@@ -472,7 +476,7 @@ fn push_dummies(p: &mut Particles, dummies: &[Dummy], dx: f64) {
         });
         if !taken {
             grid.entry((cx, cz)).or_default().push((d.x, d.z));
-            p.push_wall(d.x, d.z, d.nx, d.nz);
+            p.push_wall_slip(d.x, d.z, d.nx, d.nz, d.slip);
         }
     }
 }
@@ -571,7 +575,8 @@ mod tests {
         let mut out = Vec::new();
         // fluid on the left of (0,0)→(1,0)→(1,-1): above the bed and right of the step
         let pts = [[0.0, 0.0], [1.0, 0.0], [1.0, -1.0]];
-        add_dummy_band(&mut out, &pts, Side::Left, DummyBand { dx, layers: 2 }, "f", 0).unwrap();
+        let wl = WallLine { points: pts.to_vec(), fluid_side: Side::Left, free_slip: Vec::new() };
+        add_dummy_band(&mut out, &wl, DummyBand { dx, layers: 2 }, "f", 0).unwrap();
         let mut p = Particles::default();
         push_dummies(&mut p, &out, dx);
         // two rows of (10 + 2) along the bed, two columns of (10 + 2) down the step,

@@ -230,6 +230,12 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
         check(w.points.len() >= 2, file, &format!("wall[{k}].points"), || {
             format!("{} vertices given; a wall needs at least 2 [[x, z], ...] in m", w.points.len())
         })?;
+        if let Some(&s) = w.free_slip.iter().find(|&&s| s + 1 >= w.points.len()) {
+            return Err(SphError::input(file, format!("wall[{k}].free_slip"), format!("segment {s} does not exist: the wall has {} segments, numbered from 0", w.points.len() - 1)));
+        }
+        check(w.free_slip.is_empty() || n.wall_model == crate::params::WallModel::Adami, file, &format!("wall[{k}].free_slip"), || {
+            "free-slip segments need numerics.wall_model = \"adami\" (the repulsive walls exert no viscous stress)".to_string()
+        })?;
         for (m, pt) in w.points.iter().enumerate() {
             let field = format!("wall[{k}].points[{m}]");
             check(pt[0].is_finite() && pt[1].is_finite(), file, &field, || format!("{pt:?} must be finite [m]"))?;

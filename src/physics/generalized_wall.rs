@@ -31,7 +31,7 @@
 //!   dummy particle as a same-phase neighbour: `(P_i + P_w)/(ρ_i ρ_w)`, no
 //!   interface term (8);
 //! - viscosity (7) in the configured form with v_w = 0 and ν_w = ν_φ: a no-slip
-//!   wall. Adami et al. use v_w = 2v_wall − ṽ_w, with ṽ_w the fluid velocity
+//!   wall; left out for the dummies of a free-slip segment (`wall.free_slip`). Adami et al. use v_w = 2v_wall − ṽ_w, with ṽ_w the fluid velocity
 //!   extrapolated like the pressure (eq. 22), in the viscous term only; with
 //!   water's ν = 1e-6 m²/s the difference does not matter for the still-water
 //!   tank and is not implemented. Monaghan's artificial viscosity, when α > 0,
@@ -233,7 +233,9 @@ pub fn wall_terms(fi: &Own, walls: &[u32], p: &Particles, gw: &GeneralizedWalls,
     let k = &params.phases[fi.phase];
     let m_w = k.rho0 * params.dx * params.dx;
     let n_fluid = p.n_fluid;
-    let ctx = BracketContext { chi_coef: 0.0, viscosity: params.viscosity, alpha: params.alpha, h, eta2 };
+    let ctx = BracketContext { chi_coef: 0.0, viscosity: params.viscosity, alpha: params.alpha, h, eta2, viscous: true };
+    // a free-slip dummy: no viscous stress
+    let slip_ctx = BracketContext { viscous: false, ..ctx };
     let mut s = WallSums::default();
     for &w in walls {
         let w = w as usize;
@@ -254,7 +256,8 @@ pub fn wall_terms(fi: &Own, walls: &[u32], p: &Particles, gw: &GeneralizedWalls,
         let pair = ViscousPair { nu_i: k.nu, nu_j: k.nu, rho_i: fi.rho, rho_j: st.rho, v_dot_r, r2 };
         let pb = params.background_pressure;
         // the fluid's own bracket, the dummy particle as a same-phase neighbour
-        let bracket = paper_bracket(&ctx, fi.p + pb, st.p + pb, true, &pair, || 0.5 * (fi.c + sound_speed(st.rho, k)));
+        let ctx = if p.is_slip(w) { &slip_ctx } else { &ctx };
+        let bracket = paper_bracket(ctx, fi.p + pb, st.p + pb, true, &pair, || 0.5 * (fi.c + sound_speed(st.rho, k)));
         s.ax -= m_w * bracket * gx;
         s.az -= m_w * bracket * gz;
         s.visc_speed = s.visc_speed.max(h * v_dot_r.abs() / (r2 + eta2));
@@ -521,6 +524,26 @@ pub(crate) mod tests {
         };
         assert_eq!(run(1), run(3));
         assert_eq!(run(1), gw.state);
+    }
+
+    /// A particle sliding up the side wall is dragged by no-slip dummies and not
+    /// at all by free-slip ones (`wall.free_slip`): their term is then exactly the
+    /// resting particle's.
+    #[test]
+    fn free_slip_dummies_exert_no_viscous_stress() {
+        let mut pr = params();
+        pr.phases[0].nu = 1e-2;
+        let mut p = tank(&pr, 0);
+        let (nl, gw) = walls_for(&p, &pr);
+        let i = 2 * (WIDTH / DX).round() as usize; // left column, third row
+        let az = |p: &Particles, vz: f64| {
+            let fi = Own { i, x: p.x[i], z: p.z[i], vx: 0.0, vz, rho: p.rho[i], p: p.p[i], m: p.mass[i], c: 0.0, phase: 0 };
+            wall_terms(&fi, nl.walls(i), p, &gw, &pr).az
+        };
+        let rest = az(&p, 0.0);
+        assert!(az(&p, 0.1) < rest - 0.1, "no-slip: {} vs {rest}", az(&p, 0.1));
+        p.wall_slip = vec![true; p.len() - p.n_fluid];
+        assert_eq!(az(&p, 0.1), rest);
     }
 
     /// The transpose holds exactly the fluid particles within the list radius.

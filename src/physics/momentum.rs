@@ -27,13 +27,16 @@ pub struct BracketContext {
     /// h [m] and η² [m²].
     pub h: f64,
     pub eta2: f64,
+    /// Whether the physical (Cleary) viscosity enters: false for a free-slip
+    /// wall's dummy particles (pressure part and α only).
+    pub viscous: bool,
 }
 
 impl BracketContext {
     /// The case's: χ (zero between phases of the Riemann scheme, which refuses χ ≠ 0),
     /// viscosity form, α, h, η².
     pub fn new(params: &SolverParams) -> Self {
-        Self { chi_coef: params.interface_coefficient(), viscosity: params.viscosity, alpha: params.alpha, h: params.h, eta2: params.eta2() }
+        Self { chi_coef: params.interface_coefficient(), viscosity: params.viscosity, alpha: params.alpha, h: params.h, eta2: params.eta2(), viscous: true }
     }
 
     /// The viscous part, for a scheme's description.
@@ -56,7 +59,7 @@ impl BracketContext {
 /// wall pair, ends here.
 #[inline(always)]
 pub fn bracket_with(ctx: &BracketContext, pressure: f64, pair: &ViscousPair, c_mean: impl FnOnce() -> f64) -> f64 {
-    let mut bracket = pressure + cleary_viscosity(ctx.viscosity, pair, ctx.h, ctx.eta2);
+    let mut bracket = if ctx.viscous { pressure + cleary_viscosity(ctx.viscosity, pair, ctx.h, ctx.eta2) } else { pressure };
     if ctx.alpha != 0.0 {
         bracket += artificial_viscosity(ctx.alpha, c_mean(), 0.5 * (pair.rho_i + pair.rho_j), pair, ctx.h, ctx.eta2);
     }
@@ -82,7 +85,7 @@ mod tests {
     }
     #[test]
     fn bracket_adds_the_interface_term_only_between_phases() {
-        let ctx = BracketContext { chi_coef: 0.08, viscosity: ViscosityForm::Cleary, alpha: 0.0, h: 0.026, eta2: 0.01 * 0.026 * 0.026 };
+        let ctx = BracketContext { chi_coef: 0.08, viscosity: ViscosityForm::Cleary, alpha: 0.0, h: 0.026, eta2: 0.01 * 0.026 * 0.026, viscous: true };
         let pair = ViscousPair { nu_i: 1e-6, nu_j: 1.5e-5, rho_i: 1000.0, rho_j: 1.2, v_dot_r: 0.0, r2: 4e-4 };
         let same = paper_bracket(&ctx, 100.0, 50.0, true, &pair, || unreachable!());
         let cross = paper_bracket(&ctx, 100.0, 50.0, false, &pair, || unreachable!());

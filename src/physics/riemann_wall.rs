@@ -23,7 +23,7 @@
 //! lid pushes the top air row down at 2.8 m/s² (measured). The
 //! hydrostatic difference is removed from the density diffusion as within a
 //! phase, so u* = 0 on the wall. Viscosity: the fluid's form with v_k = 0
-//! (no-slip), as in the Adami model.
+//! (no-slip), as in the Adami model; none from a free-slip segment's dummies.
 
 use crate::kernel::{Wendland, SUPPORT};
 use crate::params::SolverParams;
@@ -46,7 +46,9 @@ pub fn riemann_wall_terms(fi: &Own, walls: &[u32], p: &Particles, params: &Solve
     let k = &params.phases[fi.phase];
     // the mirror image of i has i's volume
     let vol = fi.m / fi.rho;
-    let ctx = BracketContext { chi_coef: 0.0, viscosity: params.viscosity, alpha: params.alpha, h, eta2 };
+    let ctx = BracketContext { chi_coef: 0.0, viscosity: params.viscosity, alpha: params.alpha, h, eta2, viscous: true };
+    // a free-slip dummy: no viscous stress
+    let slip_ctx = BracketContext { viscous: false, ..ctx };
     let mut s = WallSums::default();
     for &w in walls {
         let w = w as usize;
@@ -68,7 +70,8 @@ pub fn riemann_wall_terms(fi: &Own, walls: &[u32], p: &Particles, params: &Solve
         let v_dot_r = fi.vx * rx + fi.vz * rz;
         let pair = ViscousPair { nu_i: k.nu, nu_j: k.nu, rho_i: fi.rho, rho_j: fi.rho, v_dot_r, r2 };
         // the fluid's own bracket; the mirror's sound speed and density are i's
-        let bracket = bracket_with(&ctx, 2.0 * (star.p + params.background_pressure) / (fi.rho * fi.rho), &pair, || fi.c);
+        let ctx = if p.is_slip(w) { &slip_ctx } else { &ctx };
+        let bracket = bracket_with(ctx, 2.0 * (star.p + params.background_pressure) / (fi.rho * fi.rho), &pair, || fi.c);
         // m_k = ρ_k V_k = ρ_i V_i
         let m = fi.rho * vol;
         s.ax -= m * bracket * f * rx;
