@@ -1,6 +1,6 @@
 //! Snapshot of the `quick` profile's tables (issue 3): the shipped studies run at
 //! the quick profile into a fresh temporary folder, and `results.csv`,
-//! `paper_vs_code.csv` and `convergence.csv` of each study are compared with the
+//! `paper_vs_code.csv`, `convergence.csv` and `convergence_levels.csv` of each study are compared with the
 //! committed snapshots in `tests/snapshots/` (every study in
 //! `verification/studies/`: a new study needs its snapshots committed), every number rounded to
 //! `DIGITS` significant digits (`report::format::round_csv`). Wall times
@@ -42,9 +42,9 @@ fn quick_profile_tables() {
     settings.set_prepend_module_to_snapshot(false);
     settings.bind(|| {
         for study in &studies {
-            for table in ["results", "paper_vs_code", "convergence"] {
+            for table in ["results", "paper_vs_code", "convergence", "convergence_levels"] {
                 let path = out.join(study).join(format!("{table}.csv"));
-                if table == "convergence" && !path.exists() {
+                if table.starts_with("convergence") && !path.exists() {
                     continue;
                 }
                 let text = std::fs::read_to_string(&path).unwrap();

@@ -3,6 +3,7 @@
 //! (L1/L2/L∞ against a reference curve), `convergence` (observed order).
 
 pub mod convergence;
+pub mod grid_convergence;
 pub mod gaussian;
 pub mod curve;
 pub mod hydrostatic;

@@ -12,6 +12,7 @@ use super::summary::{solver_text, SummaryRow};
 use super::Profile;
 use crate::error::{Result, SphError};
 use crate::metrics::convergence::{observed_order, ObservedOrder};
+use crate::metrics::grid_convergence::{grid_convergence, levels, GridConvergence, Level};
 use crate::metrics::curve::curve_norms;
 use crate::report::format::sig_trim;
 use std::collections::BTreeMap;
@@ -211,6 +212,10 @@ pub struct OrderFit {
     pub ours: Option<ObservedOrder>,
     /// The reference table's own order (all its rows), with its label.
     pub reference: Option<(String, ObservedOrder)>,
+    /// Per level, finest first: value, ratio and order to the next coarser (deal.II).
+    pub levels: Vec<Level>,
+    /// Richardson extrapolation and GCI of the three finest levels (≥ 3 levels).
+    pub grid: Option<GridConvergence>,
 }
 
 /// Observed orders of the study's `[convergence]`, one per group of other coordinates.
@@ -249,6 +254,8 @@ pub fn convergence(study: &Study, refs: &RefData, runs: &[RunResult]) -> Vec<Ord
                 axis: c.axis.clone(),
                 group,
                 ours: observed_order(&xs, &ys),
+                levels: levels(&points),
+                grid: grid_convergence(&points),
                 points,
                 reference: reference.clone(),
             }
@@ -309,6 +316,13 @@ pub fn summary_rows(study: &Study, profile: Profile, refs: &RefData, runs: &[Run
             fit.std_error,
             o.reference.as_ref().map(|r| r.1.std_error),
         ));
+        if let Some(g) = o.grid {
+            let three = |what: &str| format!("{params}; {what} of the three finest levels (Celik et al. 2008){}", if g.oscillatory { ", oscillatory: not reliable" } else { "" });
+            let unit = unit_of(study, &o.metric);
+            rows.push(SummaryRow { params: three("Richardson extrapolation"), unit, ..row(format!("richardson_{}", o.metric), g.extrapolated, None) });
+            rows.push(SummaryRow { params: three("Roache's GCI (fine level, Fs = 1.25, fraction of its value)"), ..row(format!("gci_fine_{}", o.metric), g.gci_fine, None) });
+            rows.push(SummaryRow { params: three("apparent order"), ..row(format!("gci_order_{}", o.metric), g.order, None) });
+        }
     }
     rows
 }

@@ -478,7 +478,39 @@ fn write_convergence(c: &Ctx, orders: &[OrderFit]) -> Result<Vec<(String, String
             push(label.clone(), Some(*f));
         }
     }
-    Ok(vec![("observed order (CSV)".into(), c.write("convergence.csv", &t.to_csv())?)])
+    let mut files = vec![("observed order (CSV)".into(), c.write("convergence.csv", &t.to_csv())?)];
+    if orders.iter().any(|o| o.levels.len() >= 2) {
+        files.push(("convergence table per level, Richardson extrapolation and GCI (CSV)".into(), c.write("convergence_levels.csv", &levels_table(orders).to_csv())?));
+    }
+    Ok(files)
+}
+
+/// deal.II-style rows (value, ratio and order per level, finest first) and, for
+/// ≥ 3 levels, the three finest levels' Richardson extrapolation and GCI.
+fn levels_table(orders: &[OrderFit]) -> Table {
+    let mut t = Table::new(
+        ["metric", "axis", "group", "level", "h", "value", "ratio [-]", "order [-]", "gci_order [-]", "richardson", "gci_fine [-]", "oscillatory"].map(String::from).to_vec(),
+    );
+    for o in orders {
+        for (k, l) in o.levels.iter().enumerate() {
+            let g = o.grid.filter(|_| k == 0);
+            t.push(vec![
+                o.metric.clone(),
+                o.axis.clone(),
+                o.group.clone(),
+                k.to_string(),
+                csv_num(l.h),
+                csv_num(l.value),
+                csv_opt(l.ratio),
+                csv_opt(l.order),
+                csv_opt(g.map(|g| g.order)),
+                csv_opt(g.map(|g| g.extrapolated)),
+                csv_opt(g.map(|g| g.gci_fine)),
+                g.map_or(String::new(), |g| g.oscillatory.to_string()),
+            ]);
+        }
+    }
+    t
 }
 
 fn write_series(c: &Ctx) -> Result<Vec<(String, String)>> {
