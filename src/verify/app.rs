@@ -182,6 +182,7 @@ fn report(studies: &[Study], refs: &RefData, plans: &[RunPlan], results: Vec<Run
         profile: opts.profile,
         command: opts.command.clone(),
         performance: opts.out.join("performance/performance.md").is_file(),
+        performance_cases: opts.out.join("performance/cases.md").is_file(),
     };
     for st in &outputs {
         write_atomic(&opts.out.join(&st.name).join("index.html"), study_html(&prov, st).as_bytes())?;

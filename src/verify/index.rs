@@ -25,6 +25,8 @@ pub struct Provenance {
     pub command: String,
     /// Whether `OUT/performance/performance.md` (made by `sph bench --report OUT`) is there.
     pub performance: bool,
+    /// Whether `OUT/performance/cases.md` (made by `sph bench --cases --report OUT`) is there.
+    pub performance_cases: bool,
 }
 
 /// HTML-escape text.
@@ -163,6 +165,9 @@ pub fn index_html(p: &Provenance, studies: &[StudyOutput]) -> String {
     if p.performance {
         s.push_str("<p>Speed (throughput vs N, speed-up vs threads, the PySPH comparison): <a href=\"performance/performance.md\">performance/performance.md</a>, made by <code>sph bench --report</code>.</p>\n");
     }
+    if p.performance_cases {
+        s.push_str("<p>Whole runs of shipped cases beside PySPH (wall time, steps, Δt limits, context switches): <a href=\"performance/cases.md\">performance/cases.md</a>, made by <code>sph bench --cases --report</code>.</p>\n");
+    }
     s.push_str("<table>\n<tr><th>study</th><th>what it checks</th><th>runs</th><th>checks</th><th>failed</th><th>failing metrics (checks)</th><th>first plot</th></tr>\n");
     for st in studies {
         let failed = st.rows.iter().filter(|r| !r.pass).count();
@@ -230,9 +235,10 @@ mod tests {
             profile: Profile::Quick,
             command: "verify".into(),
             performance: true,
+            performance_cases: true,
         };
         let h = index_html(&p, std::slice::from_ref(&st));
-        for t in ["abc123", "2024-01-01", "quick", "summary.json", "performance/performance.md", "1 of 2 checks fail", "href=\"s/index.html\"", "src=\"s/p.svg\"", "<code>m&lt;1&gt;</code> (1)", "class=\"fail\""] {
+        for t in ["abc123", "2024-01-01", "quick", "summary.json", "performance/performance.md", "performance/cases.md", "1 of 2 checks fail", "href=\"s/index.html\"", "src=\"s/p.svg\"", "<code>m&lt;1&gt;</code> (1)", "class=\"fail\""] {
             assert!(h.contains(t), "front page: {t}");
         }
         // the checks and their parameters live on the study's page
@@ -260,7 +266,7 @@ mod tests {
             })
             .collect();
         let st = StudyOutput { name: "s".into(), title: "S".into(), description: String::new(), method: String::new(), tables: vec![], plots: vec![], rows, codes: vec![] };
-        let p = Provenance { commit: "c".into(), date: "d".into(), profile: Profile::Standard, command: "verify".into(), performance: false };
+        let p = Provenance { commit: "c".into(), date: "d".into(), profile: Profile::Standard, command: "verify".into(), performance: false, performance_cases: false };
         let h = index_html(&p, std::slice::from_ref(&st));
         assert!(h.len() < 10_000, "{} bytes", h.len());
         // the study page states the common parameters once, each check its own dx only
