@@ -49,9 +49,10 @@ pub fn update_pressure(p: &mut Particles, params: &SolverParams) {
 
 /// The per-particle fields of one evaluation in one pass over the fluid
 /// particles: the pressures (24) into `p.p`, the volumes V_i = m_i/ρ_i into
-/// `volume` and, when [`needs_sound_speeds`], c_i into `sound` (left empty
-/// otherwise) — the values of [`update_pressure`], `particles::fluid_volumes` and
-/// [`sound_speeds`], one parallel region instead of three.
+/// `volume` and, when [`needs_sound_speeds`], the sound speeds
+/// c_i = c_0(ρ_i/ρ_0)^((γ−1)/2) into `sound` (one `powf` per particle instead of
+/// one per pair; left empty otherwise) — the values of [`update_pressure`] and
+/// `particles::fluid_volumes`, in one parallel region.
 pub fn particle_fields(p: &mut Particles, params: &SolverParams, volume: &mut Vec<f64>, sound: &mut Vec<f64>) {
     let n = p.n_fluid;
     volume.resize(n, 0.0);
@@ -77,19 +78,6 @@ pub fn particle_fields(p: &mut Particles, params: &SolverParams, volume: &mut Ve
 /// viscosity, the Adami walls' terms or the Riemann scheme).
 pub fn needs_sound_speeds(params: &SolverParams) -> bool {
     params.alpha != 0.0 || params.wall_model == WallModel::Adami || params.scheme == SchemeKind::Riemann
-}
-
-/// The sound speed c_i = c_0(ρ_i/ρ_0)^((γ−1)/2) of every fluid particle [m/s]
-/// (one `powf` per particle instead of one per pair) when
-/// [`needs_sound_speeds`]; otherwise `out` is left empty.
-pub fn sound_speeds(p: &Particles, params: &SolverParams, out: &mut Vec<f64>) {
-    out.clear();
-    if !needs_sound_speeds(params) {
-        return;
-    }
-    out.resize(p.n_fluid, 0.0);
-    let (rho, phase) = (&p.rho, &p.phase);
-    out.par_iter_mut().enumerate().for_each(|(i, c)| *c = sound_speed(rho[i], &params.phases[phase[i].fluid_index()]));
 }
 
 /// The concentration's lattice normalisation N_i per fluid particle
@@ -124,7 +112,7 @@ pub struct AuxFields<'a> {
     pub interface: Option<&'a InterfaceFields>,
     /// Concentration normalisation N_i ([`concentration_norms`]); empty: N̄_ij = 1.
     pub conc_norm: &'a [f64],
-    /// Sound speeds c_i ([`sound_speeds`]); empty: computed where needed.
+    /// Sound speeds c_i ([`particle_fields`]); empty: computed where needed.
     pub sound: &'a [f64],
 }
 

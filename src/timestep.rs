@@ -96,7 +96,7 @@ impl DtLimitCounts {
 }
 
 /// Compute Δt from the state and its rates; `sound` holds c_i [m/s] of this state
-/// when the evaluation computed them (`rates::sound_speeds`; empty: computed here).
+/// when the evaluation computed them (`rates::particle_fields`; empty: computed here).
 /// The minimum is exact (no rounding), so the parallel reduction is deterministic.
 pub fn time_step(p: &Particles, rates: &[Rate], sound: &[f64], params: &SolverParams) -> TimeStep {
     let h = params.h;

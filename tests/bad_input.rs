@@ -182,6 +182,12 @@ fn sph_binary_exit_codes() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("missing.toml: (file): cannot read"));
     let out = std::process::Command::new(exe).args(["frobnicate"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
+    // sph bench --cases refuses the lattice bench's options, --pysph-cmd needs --cases
+    for args in [&["bench", "--cases", "--particles", "1000"][..], &["bench", "--cases", "--steps", "3"], &["bench", "--pysph-cmd", "true"]] {
+        let out = std::process::Command::new(exe).args(args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("--"), "{args:?}");
+    }
 }
 
 #[test]

@@ -327,12 +327,18 @@ fn main() -> ExitCode {
             set_threads(threads).and_then(|_| run(RunArgs { case, out, resume, sets, checkpoint_steps, checkpoint_seconds, no_vtu, quiet }))
         }
         Cmd::Bench { particles, threads, case, pysph, pysph_case, report, json, steps, cases, rounds, pysph_cmd } => {
-            let pysph = pysph.then_some(pysph_case);
-            let a = bench_args(BenchCli { particles, threads, case, pysph, report, json, steps });
-            if cases {
-                bench_cases(&a, rounds, pysph_cmd)
+            if cases && (!particles.is_empty() || steps.is_some() || json || pysph) {
+                Err(SphError::Usage("--cases times whole runs of the shipped cases: --particles, --steps, --json and --pysph do not apply (give --threads, --rounds, --pysph-cmd, --report)".into()))
+            } else if !cases && pysph_cmd.is_some() {
+                Err(SphError::Usage("--pysph-cmd needs --cases".into()))
             } else {
-                bench(&a)
+                let pysph = pysph.then_some(pysph_case);
+                let a = bench_args(BenchCli { particles, threads, case, pysph, report, json, steps });
+                if cases {
+                    bench_cases(&a, rounds, pysph_cmd)
+                } else {
+                    bench(&a)
+                }
             }
         }
     };

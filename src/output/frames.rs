@@ -3,6 +3,7 @@
 
 use super::atomic::write_atomic;
 use super::vtu::{pvd_document, vtu_document};
+pub use super::columns::ExtraColumn;
 use crate::error::{Result, SphError};
 use crate::particles::Particles;
 use std::fmt::Write;
@@ -13,25 +14,6 @@ pub const CSV_HEADER: &str = "x [m],z [m],vx [m/s],vz [m/s],rho [kg/m^3],p [Pa],
 
 /// Column index of `C [kg/m^3]` in a frame.
 const CONC_COLUMN: usize = 7;
-
-/// Extra per-particle columns of a frame (e.g. colour and curvature with surface
-/// tension on): a header with its unit and one value per fluid particle (wall
-/// particles get 0).
-#[derive(Debug, Clone, Copy)]
-pub struct ExtraColumn<'a> {
-    /// Header, with the unit: `colour [-]`.
-    pub header: &'a str,
-    /// VTK array name: `colour`.
-    pub name: &'a str,
-    pub values: &'a [f64],
-}
-
-impl ExtraColumn<'_> {
-    /// Value of particle i (0 beyond the fluid particles).
-    pub fn at(&self, i: usize) -> f64 {
-        self.values.get(i).copied().unwrap_or(0.0)
-    }
-}
 
 /// The CSV text of one frame (all particles, fluid then wall).
 pub fn frame_csv(p: &Particles) -> String {

@@ -5,6 +5,7 @@
 
 pub mod atomic;
 pub mod checkpoint;
+pub mod columns;
 pub mod frames;
 pub mod run_summary;
 pub mod vtu;

@@ -7,7 +7,7 @@ use std::fmt::Write;
 /// One `.vtu` document for all particles (fluid and wall). Point data: velocity
 /// [m/s], density [kg/m³], pressure [Pa], phase (0 water, 1 air, 2 wall),
 /// concentration C [kg/m³].
-pub fn vtu_document(p: &Particles, extra: &[super::frames::ExtraColumn]) -> String {
+pub fn vtu_document(p: &Particles, extra: &[super::columns::ExtraColumn]) -> String {
     let n = p.len();
     let mut s = String::with_capacity(200 + n * 160);
     s.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<UnstructuredGrid>\n");

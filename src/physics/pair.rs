@@ -18,7 +18,7 @@ pub struct Fields<'a> {
     pub p: &'a Particles,
     /// Fluid volumes V_j = m_j/ρ_j [m²].
     pub volume: &'a [f64],
-    /// Sound speeds c_j [m/s] (`rates::sound_speeds`); empty: computed where needed.
+    /// Sound speeds c_j [m/s] (`rates::particle_fields`); empty: computed where needed.
     pub sound: &'a [f64],
     /// Concentration normalisation N_j [-]; empty: N̄_ij = 1.
     pub conc_norm: &'a [f64],

@@ -8,7 +8,8 @@
 //! `analysis` turns a run's frames into metrics and time series (`result`),
 //! `snapshots` keeps particle pictures at chosen times,
 //! `evaluate` compares them with references and bounds (`summary`), `study_report`
-//! writes each study's tables and plots, `index` the top-level `index.html`, and
+//! writes each study's tables and `study_plots` its plots (both from a
+//! `study_ctx::Ctx`), `index` the top-level `index.html`, and
 //! `shard` the `--shard I/N` manifests and `verify merge`. `app` ties it together.
 
 pub mod analysis;
@@ -23,6 +24,7 @@ pub mod shard;
 pub mod snapshots;
 pub mod study;
 pub mod study_check;
+pub mod study_ctx;
 pub mod study_plots;
 pub mod study_report;
 pub mod summary;

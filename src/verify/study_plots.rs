@@ -6,7 +6,7 @@
 
 use super::evaluate::{curve_points, ref_columns, unit_of};
 use super::study::{PlotKind, PlotSpec};
-use super::study_report::Ctx;
+use super::study_ctx::Ctx;
 use crate::error::{Result, SphError};
 use crate::report::format::sig_trim;
 use crate::report::plot::{render_svg, Chart, Series, Style};

@@ -10,11 +10,11 @@ use super::evaluate::{check, close, convergence, curve_metrics, curve_norms_of, 
 use super::result::RunResult;
 use super::study::Study;
 use super::study_check::known_metrics;
-use super::summary::{common_params, param_pairs, SummaryRow};
+use super::summary::{param_pairs, SummaryRow};
 use super::Profile;
+pub use super::study_ctx::Ctx;
 use crate::error::{Result, SphError};
 use crate::metrics::curve::interpolate;
-use crate::output::write_atomic;
 use crate::report::format::{csv_num, csv_opt, md_num, md_opt, sig};
 use crate::report::table::Table;
 use std::fmt::Write;
@@ -37,37 +37,6 @@ pub struct StudyOutput {
     pub rows: Vec<SummaryRow>,
     /// (code that ran the simulations, number of runs), in order of first use.
     pub codes: Vec<(String, usize)>,
-}
-
-/// Everything the table writers need.
-pub struct Ctx<'a> {
-    pub study: &'a Study,
-    pub profile: Profile,
-    pub refs: &'a RefData,
-    pub runs: &'a [RunResult],
-    pub dir: &'a Path,
-}
-
-impl Ctx<'_> {
-    /// Write a file in the study folder; returns its path relative to OUT.
-    pub fn write(&self, file: &str, text: &str) -> Result<String> {
-        write_atomic(&self.dir.join(file), text.as_bytes())?;
-        Ok(format!("{}/{file}", self.study.name()))
-    }
-    /// "Parameters common to every run: ...; varying: ...".
-    pub fn params_line(&self) -> String {
-        let (same, varies) = common_params(&self.runs.iter().map(|r| &r.summary).collect::<Vec<_>>());
-        let varies = if varies.is_empty() {
-            String::new()
-        } else {
-            format!(" Varying between runs (see the run's row in `results.md`): {}.", varies.join(", "))
-        };
-        format!(
-            "Profile `{}`. Parameters common to every run: {same}.{varies} Run overrides of the base case `{}`: see `results.csv`.",
-            self.profile.name(),
-            self.study.spec.study.case.display()
-        )
-    }
 }
 
 fn status_word(r: &RunResult) -> &'static str {
