@@ -5,6 +5,7 @@
 
 use super::cases::{fastest, CaseRun};
 use super::machine::Machine;
+use super::report::verdict_text;
 use crate::error::{Result, SphError};
 use crate::output::write_atomic;
 use crate::report::format::{csv_num, sig};
@@ -127,12 +128,7 @@ fn markdown(r: &CasesReport) -> String {
     s.push_str(&table(r.runs));
     s.push_str("\n## Criteria (speed issue)\n\n| criterion | measured | verdict |\n|---|---|---|\n");
     for (what, v, pass) in criteria(r.runs, r.peer_case) {
-        let verdict = match pass {
-            Some(true) => "PASS",
-            Some(false) => "FAIL",
-            None => "not measured",
-        };
-        s.push_str(&format!("| {what} | {} | {verdict} |\n", opt(v)));
+        s.push_str(&format!("| {what} | {} | {} |\n", opt(v), verdict_text(pass)));
     }
     s
 }

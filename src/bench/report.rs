@@ -100,7 +100,8 @@ fn md_table(rows: &[BenchRow]) -> String {
     t.to_markdown()
 }
 
-fn verdict_text(pass: Option<bool>) -> &'static str {
+/// PASS, FAIL or "not measured" for a criterion's verdict.
+pub(super) fn verdict_text(pass: Option<bool>) -> &'static str {
     match pass {
         Some(true) => "PASS",
         Some(false) => "FAIL",
