@@ -135,7 +135,7 @@ pub fn needs_pair_kernel(params: &SolverParams) -> bool {
 /// so that the choice is made once per evaluation, not per pair.
 pub fn evaluate_with(pairs: &Pairs, aux: &AuxFields, scheme: &Scheme, out: &mut Vec<Rate>) {
     let Pairs { p, nl, volume, .. } = *pairs;
-    let fields = Fields { p, volume, sound: aux.sound, conc_norm: aux.conc_norm, interface: aux.interface.filter(|_| scheme.csf.is_some()) };
+    let fields = Fields { p, volume, sound: aux.sound, conc_norm: aux.conc_norm, interface: aux.interface };
     let pass = Pass { nl, fields, scheme };
     out.resize(p.n_fluid, Rate::default());
     let params = &scheme.params;
@@ -175,7 +175,7 @@ impl Pass<'_> {
                 scheme.terms.add(&own, &pair, fields, &mut s);
                 s.ax -= pair.m * bracket * pair.gx;
                 s.az -= pair.m * bracket * pair.gz;
-                s.visc_speed = s.visc_speed.max(scheme.h * pair.v_dot_r.abs() / (pair.r2 + scheme.eta2));
+                s.visc_speed = s.visc_speed.max(scheme.params.h * pair.v_dot_r.abs() / (pair.r2 + scheme.eta2));
             }
             walls.add(&own, nl.walls(i), fields, &mut s);
             *rate = finish(scheme, fields, &own, s);
@@ -196,11 +196,11 @@ fn finish(scheme: &Scheme, fields: &Fields, own: &Own, mut s: Sums) -> Rate {
     }
     Rate {
         ax: s.ax,
-        az: s.az - scheme.gravity,
+        az: s.az - scheme.params.gravity,
         drho: s.drho + s.ddiff,
         dconc: s.dconc,
         visc_speed: s.visc_speed,
-        xsph_vx: scheme.xsph * s.xsph_vx,
-        xsph_vz: scheme.xsph * s.xsph_vz,
+        xsph_vx: scheme.params.xsph * s.xsph_vx,
+        xsph_vz: scheme.params.xsph * s.xsph_vz,
     }
 }

@@ -14,7 +14,7 @@
 //! entry in [`PairTerms`] and [`Scheme::resolve`].
 
 use crate::kernel::{GradFactor, SUPPORT};
-use crate::params::{ConcentrationForm, SchemeKind, SolverParams, WallModel};
+use crate::params::{SchemeKind, SolverParams, WallModel};
 use crate::physics::concentration::{compression, SoluteFlux};
 use crate::physics::density_diffusion::DeltaSph;
 use crate::physics::generalized_wall::AdamiWalls;
@@ -56,19 +56,13 @@ pub struct Scheme {
     pub walls: Walls,
     /// The CSF force (20), None when σ = 0.
     pub csf: Option<Csf>,
-    /// The solute's per-particle compression term, None when C is not evolved.
-    pub solute: Option<ConcentrationForm>,
-    /// g [m/s²] along −z.
-    pub gravity: f64,
-    /// XSPH ε [-] (0 when off), applied to the pass's XSPH sums.
-    pub xsph: f64,
-    /// h [m] and η² [m²] of the CFL viscous-speed term.
-    pub h: f64,
+    /// η² [m²] of the CFL viscous-speed term.
     pub eta2: f64,
     /// The kernel gradient factor F and the support radius² (2h)² [m²].
     pub grad: GradFactor,
     pub r_max2: f64,
-    /// The parameters resolved (the Adami wall forms read them).
+    /// The parameters resolved (the Adami wall forms read them; so do g, XSPH's
+    /// ε and the CFL term's h).
     pub params: SolverParams,
 }
 
@@ -89,10 +83,6 @@ impl Scheme {
             terms: (DeltaSph::from_params(params), SoluteFlux::from_params(params), Xsph::from_params(params)),
             walls,
             csf: Csf::from_params(params),
-            solute: params.concentration.active.then_some(params.concentration.form),
-            gravity: params.gravity,
-            xsph: params.xsph,
-            h: params.h,
             eta2: params.eta2(),
             grad: GradFactor::new(params.h),
             r_max2: (SUPPORT * params.h) * (SUPPORT * params.h),
@@ -100,10 +90,11 @@ impl Scheme {
         }
     }
 
-    /// The solute's compression term −C_i∇·v_i [kg/(m³ s)] of a particle (0 when off).
+    /// The solute's compression term −C_i∇·v_i [kg/(m³ s)] of a particle (None
+    /// when C is not evolved, as the solute flux of `terms`).
     #[inline(always)]
     pub fn solute_compression(&self, c_i: f64, rho_i: f64, drho_i: f64) -> Option<f64> {
-        self.solute.map(|form| compression(form, c_i, rho_i, drho_i))
+        self.terms.1.map(|flux| compression(flux.form, c_i, rho_i, drho_i))
     }
 
     /// The pass list, one line per term with its equation and coefficients.
@@ -121,7 +112,7 @@ impl Scheme {
         if let Some(c) = &self.csf {
             out.push(c.describe());
         }
-        out.push(format!("gravity g = {} m/s²", self.gravity));
+        out.push(format!("gravity g = {} m/s²", self.params.gravity));
         out
     }
 }

@@ -233,7 +233,7 @@ pub fn wall_terms(fi: &Own, walls: &[u32], p: &Particles, gw: &GeneralizedWalls,
     let k = &params.phases[fi.phase];
     let m_w = k.rho0 * params.dx * params.dx;
     let n_fluid = p.n_fluid;
-    let ctx = BracketContext { chi_coef: 0.0, viscosity: params.viscosity, alpha: params.alpha, h, eta2, viscous: true };
+    let ctx = BracketContext { chi_coef: 0.0, ..BracketContext::new(params) };
     // a free-slip dummy: no viscous stress
     let slip_ctx = BracketContext { viscous: false, ..ctx };
     let mut s = WallSums::default();

@@ -22,7 +22,7 @@ pub struct Fields<'a> {
     pub sound: &'a [f64],
     /// Concentration normalisation N_j [-]; empty: N̄_ij = 1.
     pub conc_norm: &'a [f64],
-    /// Colour, normal and curvature fields (surface tension on).
+    /// Colour, normal and curvature fields (read by the CSF term only, when σ > 0).
     pub interface: Option<&'a InterfaceFields>,
 }
 

@@ -46,7 +46,7 @@ pub fn riemann_wall_terms(fi: &Own, walls: &[u32], p: &Particles, params: &Solve
     let k = &params.phases[fi.phase];
     // the mirror image of i has i's volume
     let vol = fi.m / fi.rho;
-    let ctx = BracketContext { chi_coef: 0.0, viscosity: params.viscosity, alpha: params.alpha, h, eta2, viscous: true };
+    let ctx = BracketContext { chi_coef: 0.0, ..BracketContext::new(params) };
     // a free-slip dummy: no viscous stress
     let slip_ctx = BracketContext { viscous: false, ..ctx };
     let mut s = WallSums::default();
