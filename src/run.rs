@@ -15,7 +15,7 @@ use crate::case::schema::DEFAULT_CHECKPOINTS_KEPT;
 use crate::case::{build, Case};
 use crate::error::{Result, SphError};
 use crate::integrator::Integrator;
-use crate::output::frames::ExtraColumn;
+use crate::output::frame_writer::OwnedColumn;
 use crate::output::checkpoint::{self, Checkpoint};
 use crate::output::{FrameWriter, RunSummary};
 use crate::params::SolverParams;
@@ -30,25 +30,24 @@ use std::time::Instant;
 /// Δt below this fraction of the first step's Δt stops the run.
 pub const DT_COLLAPSE: f64 = 1e-4;
 
-/// Write a frame in set-up particle order (the time loop re-sorts particles by
-/// cell), with colour and curvature when surface tension is on (the interface
-/// fields recomputed at this state).
+/// Hand a frame in set-up particle order to the writer (the time loop re-sorts
+/// particles by cell), with colour and curvature when surface tension is on (the
+/// interface fields recomputed at this state).
 fn write_frame(frames: &mut FrameWriter, integ: &mut Integrator, p: &Particles, params: &SolverParams) -> Result<()> {
     let st = params.surface_tension;
     let ordered = p.to_setup_order();
-    if st.sigma > 0.0 {
+    let extra = if st.sigma > 0.0 {
         integ.nl.update(p);
         integ.interface.compute(p, &integ.nl, params.h, st.curvature_correction);
         let f = &integ.interface;
-        let (colour, kappa) = (p.fluid_field_in_setup_order(&f.colour), p.fluid_field_in_setup_order(&f.kappa));
-        let extra = [
-            ExtraColumn { header: "colour [-]", name: "colour", values: &colour },
-            ExtraColumn { header: "curvature [1/m]", name: "curvature", values: &kappa },
-        ];
-        frames.write_with(&ordered, integ.t, &extra)?;
+        vec![
+            OwnedColumn { header: "colour [-]", name: "colour", values: p.fluid_field_in_setup_order(&f.colour) },
+            OwnedColumn { header: "curvature [1/m]", name: "curvature", values: p.fluid_field_in_setup_order(&f.kappa) },
+        ]
     } else {
-        frames.write(&ordered, integ.t)?;
-    }
+        Vec::new()
+    };
+    frames.write(ordered, integ.t, extra)?;
     Ok(())
 }
 
@@ -218,6 +217,8 @@ impl<'a> Session<'a> {
         if !(by_steps || by_time) {
             return Ok(());
         }
+        // the checkpoint lists the frames so far: they must be on disk
+        self.frames.flush()?;
         self.state.frames = self.frames.entries().to_vec();
         self.state.wall_s = self.wall_s();
         let identity = crate::resume::case_identity(self.case);
@@ -318,10 +319,12 @@ pub fn run_case(case: &Case, file: &str, opts: &RunOptions) -> Result<RunOutcome
         Session::fresh(case, opts, setup.params, setup.particles)?
     };
     let failure = s.step_to_end()?;
-    let wall_s = s.wall_s();
     if failure.is_some() {
         write_frame(&mut s.frames, &mut s.integ, &s.p, &s.params)?;
     }
+    // every frame on disk before run.json names them; the wait is run time
+    s.frames.flush()?;
+    let wall_s = s.wall_s();
     let summary = s.summary(failure.as_ref(), wall_s);
     summary.write(&opts.out)?;
     match failure {

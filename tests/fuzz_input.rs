@@ -13,7 +13,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence, TestRunner};
 use twophase_sph::case::{build, parse_case};
 use twophase_sph::integrator::Integrator;
-use twophase_sph::verify::study::parse_study;
+use twophase_sph::verify::study_load::parse_study;
 use twophase_sph::SphError;
 
 /// Cases per property unless `SPH_FUZZ_CASES` says otherwise.
@@ -327,7 +327,7 @@ fn absurd_sweeps_are_refused_before_planning() {
 #[test]
 fn paths_that_do_not_exist_or_are_not_files() {
     use twophase_sph::case::load_case;
-    use twophase_sph::verify::study::load_study;
+    use twophase_sph::verify::study_load::load_study;
     let dir = common::temp_dir("fuzz_paths");
     let invalid_utf8 = dir.join("latin1.toml");
     std::fs::write(&invalid_utf8, b"[case]\nname = \"caf\xe9\"\n").unwrap();

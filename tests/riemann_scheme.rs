@@ -3,8 +3,8 @@
 //! sideways push at t = 0 (the mirrored wall state continues the particle's
 //! hydrostatic pressure both ways; with the one-sided increment max(0, z_i − z_k)
 //! the deep water is pushed off the walls at 10 % of g, measured),
-//! the run keeps every particle in the tank and each phase's mass, and the case
-//! checks refuse the paper scheme's χ term with this scheme.
+//! the run keeps every particle in the tank and each phase's mass, and the paper's
+//! χ term (8), when set, acts between phases only.
 
 mod common;
 
@@ -53,7 +53,32 @@ fn the_tank_keeps_its_particles_and_each_phase_its_mass() {
 }
 
 #[test]
-fn the_chi_term_is_refused_with_the_riemann_scheme() {
-    let err = parse_case(TANK, "tank.toml", &["numerics.chi=0.08".into()]).and_then(|c| build(&c, "tank.toml").map(|_| ())).unwrap_err().to_string();
-    assert!(err.contains("numerics.chi") && err.contains("riemann"), "{err}");
+fn the_chi_term_acts_between_phases_only() {
+    // χ > 0 adds the paper's interface term (8) on the Riemann pressure part
+    // between phases: particles whose kernel sees no other phase keep their rates
+    // bit for bit, those at the interface change.
+    let rates = |set: &[String]| {
+        let case = parse_case(TANK, "tank.toml", set).unwrap();
+        let s = build(&case, "tank.toml").unwrap();
+        let (mut p, params) = (s.particles, s.params);
+        let mut integ = Integrator::new(&p, &params);
+        integ.eval(&mut p, &params);
+        (p, params, integ.rates)
+    };
+    let (p, params, off) = rates(&[]);
+    let (_, _, on) = rates(&["numerics.chi=0.08".into()]);
+    let r_max = params.h * 2.0;
+    let (mut changed, mut far) = (0, 0);
+    for i in 0..p.n_fluid {
+        let sees_other = (0..p.n_fluid).any(|j| {
+            p.phase[j] != p.phase[i] && ((p.x[i] - p.x[j]).powi(2) + (p.z[i] - p.z[j]).powi(2)).sqrt() < r_max
+        });
+        if sees_other {
+            changed += usize::from(on[i].ax != off[i].ax || on[i].az != off[i].az);
+        } else {
+            far += 1;
+            assert_eq!((on[i].ax, on[i].az, on[i].drho), (off[i].ax, off[i].az, off[i].drho), "particle {i}");
+        }
+    }
+    assert!(far > 100 && changed > 20, "far {far}, changed {changed}");
 }

@@ -11,7 +11,7 @@
 mod common;
 use twophase_sph::report::format::round_csv;
 use twophase_sph::verify::app::{run, Options};
-use twophase_sph::verify::study::load_studies;
+use twophase_sph::verify::study_load::load_studies;
 use twophase_sph::verify::Profile;
 
 /// Significant digits kept in the snapshots.

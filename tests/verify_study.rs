@@ -3,7 +3,7 @@
 
 mod common;
 use twophase_sph::verify::plan::plan_study;
-use twophase_sph::verify::study::{load_studies, parse_study};
+use twophase_sph::verify::study_load::{load_studies, parse_study};
 use twophase_sph::verify::Profile;
 use twophase_sph::SphError;
 

@@ -5,6 +5,7 @@
 //! verify [--profile quick|standard|paper] [--only STUDY,...] [--out DIR] [--jobs N]
 //!        [--shard I/N] [--threads N] [--rerun] [--drop-frames] [--quiet]
 //! verify merge DIR... --out DIR
+//! verify quotes [DOC...] [--out DIR]
 //! ```
 //!
 //! Exit 0 when every bound holds, 1 when one fails (the report marks which) or a
@@ -36,6 +37,19 @@ struct Cli {
 enum Cmd {
     /// Build the report from the folders of `--shard I/N` runs.
     Merge(MergeArgs),
+    /// Check the numbers the docs quote (`<!-- summary STUDY METRIC RUN -->`)
+    /// against the report's summary.json: exit 1 when one is stale.
+    Quotes(QuotesArgs),
+}
+
+#[derive(Args)]
+struct QuotesArgs {
+    /// Documents to check.
+    #[arg(default_values = ["docs/FINDINGS.md", "docs/SCHEMES.md"])]
+    docs: Vec<PathBuf>,
+    /// Report folder (summary.json; `paper/summary.json` for `paper/STUDY`).
+    #[arg(long, default_value = "reports")]
+    out: PathBuf,
 }
 
 #[derive(Args)]
@@ -145,6 +159,18 @@ fn report(o: &Outcome, shard: Option<(usize, usize)>, out: &std::path::Path) -> 
 fn main_inner(cli: Cli) -> Result<bool, SphError> {
     let command = std::env::args().collect::<Vec<_>>().join(" ");
     match cli.cmd {
+        Some(Cmd::Quotes(q)) => {
+            let mut ok = true;
+            for doc in &q.docs {
+                let (n, stale) = twophase_sph::verify::quotes::check_document(doc, &q.out)?;
+                for s in &stale {
+                    eprintln!("{}:{}: {}", doc.display(), s.line, s.message);
+                }
+                eprintln!("verify quotes: {}: {n} quoted numbers, {} stale", doc.display(), stale.len());
+                ok &= stale.is_empty();
+            }
+            Ok(ok)
+        }
         Some(Cmd::Merge(m)) => {
             let opts = options(&m.common, command);
             let o = app::merge(&m.dirs, &opts)?;

@@ -122,9 +122,6 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
         })?,
     }
     if n.scheme == crate::params::SchemeKind::Riemann {
-        check(n.chi == 0.0, file, "numerics.chi", || {
-            format!("{}: the χ interface term (8) belongs to scheme = \"paper\"; the \"riemann\" scheme's interface is its two-phase Riemann problem (set numerics.chi = 0)", n.chi)
-        })?;
         check(n.continuity == crate::params::ContinuityForm::Volume, file, "numerics.continuity", || {
             "\"mass\": the \"riemann\" scheme's continuity is its own volume form (set numerics.continuity = \"volume\")".to_string()
         })?;

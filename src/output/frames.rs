@@ -1,13 +1,11 @@
-//! Frame writer: `DIR/frames/frame_NNNNN.csv` and `.vtu`, and `DIR/frames.pvd`
-//! rewritten after each frame (so it always lists complete frames only).
+//! A frame's CSV text (`DIR/frames/frame_NNNNN.csv`: every column with its unit)
+//! and reading one back; `frame_writer` writes the series.
 
-use super::atomic::write_atomic;
-use super::vtu::{pvd_document, vtu_document};
 pub use super::columns::ExtraColumn;
 use crate::error::{Result, SphError};
 use crate::particles::Particles;
 use std::fmt::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// CSV header: every column with its unit.
 pub const CSV_HEADER: &str = "x [m],z [m],vx [m/s],vz [m/s],rho [kg/m^3],p [Pa],phase,C [kg/m^3]";
@@ -37,77 +35,6 @@ pub fn frame_csv_with(p: &Particles, extra: &[ExtraColumn]) -> String {
         s.push('\n');
     }
     s
-}
-
-/// Writes numbered frames into an output folder.
-#[derive(Debug)]
-pub struct FrameWriter {
-    dir: PathBuf,
-    entries: Vec<(f64, String)>,
-    /// Also write `.vtu` files (default true).
-    pub vtu: bool,
-}
-
-impl FrameWriter {
-    /// Create `dir/frames/`.
-    pub fn new(dir: &Path) -> Result<Self> {
-        let frames = dir.join("frames");
-        std::fs::create_dir_all(&frames).map_err(|e| SphError::io(&frames, e))?;
-        Ok(Self { dir: dir.to_path_buf(), entries: Vec::new(), vtu: true })
-    }
-
-    /// Continue a series whose first frames are `entries` ((time [s], `.vtu`
-    /// name) as [`FrameWriter::entries`] gave them): frame files numbered from
-    /// `entries.len()` on, left by an interrupted run, are deleted, as they will
-    /// be written again.
-    pub fn resume(dir: &Path, entries: Vec<(f64, String)>, vtu: bool) -> Result<Self> {
-        let w = Self { vtu, ..Self::new(dir)? };
-        let frames = dir.join("frames");
-        let rd = std::fs::read_dir(&frames).map_err(|e| SphError::io(&frames, e))?;
-        for e in rd.filter_map(|e| e.ok()) {
-            let name = e.file_name().to_string_lossy().into_owned();
-            let index = name.strip_prefix("frame_").and_then(|r| r.split('.').next()).and_then(|k| k.parse::<usize>().ok());
-            if index.is_some_and(|k| k >= entries.len()) {
-                std::fs::remove_file(e.path()).map_err(|err| SphError::io(e.path(), err))?;
-            }
-        }
-        let w = Self { entries, ..w };
-        if w.vtu {
-            write_atomic(&dir.join("frames.pvd"), pvd_document(&w.entries).as_bytes())?;
-        }
-        Ok(w)
-    }
-
-    /// The frames written: (time [s], `.vtu` name or empty).
-    pub fn entries(&self) -> &[(f64, String)] {
-        &self.entries
-    }
-
-    /// Number of frames written.
-    pub fn count(&self) -> usize {
-        self.entries.len()
-    }
-
-    /// Write one frame at time t [s]; returns the CSV path.
-    pub fn write(&mut self, p: &Particles, t: f64) -> Result<PathBuf> {
-        self.write_with(p, t, &[])
-    }
-
-    /// Write one frame with extra columns (CSV and VTK).
-    pub fn write_with(&mut self, p: &Particles, t: f64, extra: &[ExtraColumn]) -> Result<PathBuf> {
-        let k = self.entries.len();
-        let csv = self.dir.join(format!("frames/frame_{k:05}.csv"));
-        write_atomic(&csv, frame_csv_with(p, extra).as_bytes())?;
-        if self.vtu {
-            let name = format!("frames/frame_{k:05}.vtu");
-            write_atomic(&self.dir.join(&name), vtu_document(p, extra).as_bytes())?;
-            self.entries.push((t, name));
-            write_atomic(&self.dir.join("frames.pvd"), pvd_document(&self.entries).as_bytes())?;
-        } else {
-            self.entries.push((t, String::new()));
-        }
-        Ok(csv)
-    }
 }
 
 /// Read a frame CSV written by [`frame_csv`] back into particles (positions,

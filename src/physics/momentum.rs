@@ -33,8 +33,7 @@ pub struct BracketContext {
 }
 
 impl BracketContext {
-    /// The case's: χ (zero between phases of the Riemann scheme, which refuses χ ≠ 0),
-    /// viscosity form, α, h, η².
+    /// The case's: χ's prefactor, viscosity form, α, h, η².
     pub fn new(params: &SolverParams) -> Self {
         Self { chi_coef: params.interface_coefficient(), viscosity: params.viscosity, alpha: params.alpha, h: params.h, eta2: params.eta2(), viscous: true }
     }

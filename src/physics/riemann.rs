@@ -28,8 +28,15 @@
 //! it a resting column's density diffuses towards a linear pressure through the
 //! interface) and is left out between phases, where the hydrostatic difference
 //! depends on the unknown interface height.
+//!
+//! With `numerics.chi` > 0 the paper's interface term (8) is added between phases
+//! in the same form as in the paper's pair: R_ij = χ(ρ_l−ρ_g)/(ρ_l+ρ_g) times the
+//! pair's pressure part, here 2(p* + P_b)/(ρ_iρ_j) (for equal impedances and no
+//! dissipation p* = p̄, and R_ij is the paper's). χ = 0 is the scheme's own
+//! default; χ > 0 runs the paper's Table 2 variants with the Riemann core.
 
 use crate::params::{PhaseConstants, SolverParams};
+use crate::physics::interface_pressure::interface_pressure;
 use crate::physics::momentum::{bracket_with, BracketContext};
 use crate::physics::pair::{Fields, Own, Pair, PairCore, Sums};
 use crate::physics::viscosity::ViscousPair;
@@ -77,7 +84,7 @@ pub fn interface_state(l: &Side, r: &Side, dp_diffusion: f64) -> Star {
 /// The coefficients of the Riemann pair core.
 #[derive(Debug, Clone, Copy)]
 pub struct RiemannPair {
-    /// The viscous part of the bracket (χ is refused with this scheme).
+    /// The viscous part of the bracket and χ's prefactor of the interface term (8).
     pub bracket: BracketContext,
     /// P_b [Pa], added to p* in the momentum equation.
     pub background_pressure: f64,
@@ -93,7 +100,7 @@ impl RiemannPair {
 }
 
 impl PairCore for RiemannPair {
-    /// dρ_i/dt += 2ρ_i V_j (u_L − u*)(d·∇_iW_ij); bracket 2(p* + P_b)/(ρ_iρ_j) + Π_ij.
+    /// dρ_i/dt += 2ρ_i V_j (u_L − u*)(d·∇_iW_ij); bracket 2(p* + P_b)/(ρ_iρ_j) + R_ij + Π_ij.
     #[inline(always)]
     fn bracket(&self, i: &Own, j: &Pair, f: &Fields, s: &mut Sums) -> f64 {
         // along d = −r_ij/r: d·∇_iW = −F r
@@ -107,14 +114,16 @@ impl PairCore for RiemannPair {
         let star = interface_state(&l, &rr, dp);
         s.drho += 2.0 * i.rho * f.volume[j.j] * (l.u - star.u) * (-j.f * r);
         let pressure = 2.0 * (star.p + self.background_pressure) / (i.rho * j.rho);
+        let pressure = pressure + interface_pressure(self.bracket.chi_coef, pressure, j.same);
         let pair = ViscousPair { nu_i: ki.nu, nu_j: kj.nu, rho_i: i.rho, rho_j: j.rho, v_dot_r: j.v_dot_r, r2: j.r2 };
         bracket_with(&self.bracket, pressure, &pair, || 0.5 * (i.c + f.sound(j.j, j.rho, kj)))
     }
 
     fn describe(&self) -> String {
         format!(
-            "Riemann pair (Zhang, Hu & Adams 2017; Rezavand, Zhang & Hu 2020): p*, u* of the two-phase acoustic Riemann problem, limiter η = {LIMITER_ETA}, hydrostatic part removed within a phase; {}; P_b = {} Pa",
+            "Riemann pair (Zhang, Hu & Adams 2017; Rezavand, Zhang & Hu 2020): p*, u* of the two-phase acoustic Riemann problem, limiter η = {LIMITER_ETA}, hydrostatic part removed within a phase; {}{}; P_b = {} Pa",
             self.bracket.describe(),
+            if self.bracket.chi_coef != 0.0 { format!("; the χ interface term (8) on 2(p* + P_b)/(ρ_iρ_j), χ(ρ_l−ρ_g)/(ρ_l+ρ_g) = {}", self.bracket.chi_coef) } else { String::new() },
             self.background_pressure
         )
     }

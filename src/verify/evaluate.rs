@@ -128,7 +128,7 @@ pub fn curve_metrics(c: &CurveReference, refs: &RefData, run: &RunResult) -> [(S
 pub fn add_curve_metrics(study: &Study, refs: &RefData, runs: &mut [RunResult]) {
     for run in runs.iter_mut() {
         for c in &study.spec.curve {
-            if !c.applies_to(run) {
+            if !c.applies_to(&run.coords) {
                 continue;
             }
             for (k, v) in curve_metrics(c, refs, run) {
@@ -178,7 +178,7 @@ pub fn check(study: &Study, profile: Profile, refs: &RefData, run: &RunResult, m
     let value = run.metric(metric);
     let reference = reference_of(study, refs, run, metric);
     let (mut texts, mut pass) = (Vec::new(), true);
-    for b in study.spec.bound.iter().filter(|b| b.metric == metric && b.applies(profile) && b.applies_to(run)) {
+    for b in study.spec.bound.iter().filter(|b| b.metric == metric && b.applies(profile) && b.applies_to(&run.coords)) {
         let scale = if b.times == TIMES_ONE {
             String::new()
         } else {

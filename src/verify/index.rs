@@ -1,15 +1,17 @@
 //! `OUT/index.html`: a self-contained front page (no server, no network, no script)
 //! stating the code's commit, the date and the profile, the overall verdict, and a
-//! scoreboard: one row per study (what it checks, its checks and failures, the
-//! failing metrics, a thumbnail of its first plot), linking to the study's own page
+//! scoreboard: one row per study (what it checks, its headline metric as the paper
+//! gives it and as ours gives it with each scheme (`scoreboard`), its checks and
+//! failures, the failing metrics, a thumbnail of its first plot), linking to the study's own page
 //! `OUT/STUDY/index.html` with its tables, plots and every check; a check there
 //! shows only the run parameters in which its run differs from the study's others
 //! (the common ones are stated once).
 
+use super::scoreboard::{headline, Headline};
 use super::study_report::StudyOutput;
 use super::summary::SummaryRow;
 use super::Profile;
-use crate::report::format::{md_num, md_opt};
+use crate::report::format::{md_num, md_opt, sig_trim};
 use std::fmt::Write;
 
 /// Significant digits of values in the page.
@@ -120,7 +122,7 @@ fn study_section(st: &StudyOutput, commit: &str) -> String {
     s
 }
 
-const STYLE: &str = "<style>body{font-family:sans-serif;max-width:80em;margin:1em auto;padding:0 1em}table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #999;padding:2px 6px;text-align:left;vertical-align:top}tr.fail{background:#fdd}td.p{font-size:80%;color:#444}figure{display:inline-block;margin:0.5em}figcaption{max-width:600px;font-size:85%}p.m{font-size:90%;color:#333}img.t{border:1px solid #ccc}</style>";
+const STYLE: &str = "<style>body{font-family:sans-serif;max-width:80em;margin:1em auto;padding:0 1em}table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #999;padding:2px 6px;text-align:left;vertical-align:top}tr.fail{background:#fdd}td.p{font-size:80%;color:#444}figure{display:inline-block;margin:0.5em}figcaption{max-width:600px;font-size:85%}p.m{font-size:90%;color:#333}img.t{border:1px solid #ccc}span.r{font-size:75%;color:#555}</style>";
 
 fn head(title: &str) -> String {
     format!("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title>\n{STYLE}</head><body>\n", esc(title))
@@ -148,6 +150,36 @@ fn failing_metrics(st: &StudyOutput) -> String {
     seen.iter().map(|(m, n)| format!("<code>{}</code> ({n})", esc(m))).collect::<Vec<_>>().join(", ")
 }
 
+/// A scheme's cell: value, verdict mark and the run it is from.
+fn scheme_cell(h: &Headline, scheme: &str) -> String {
+    match h.schemes.iter().find(|v| v.scheme == scheme) {
+        Some(v) => format!(
+            "{}{} <span class=\"r\">{}</span>",
+            sig_trim(v.value, DIGITS),
+            if v.pass { "" } else { " ✗" },
+            esc(&v.run)
+        ),
+        None => "–".into(),
+    }
+}
+
+/// The headline cells: metric, the paper's, ours per scheme, bound.
+fn headline_cells(st: &StudyOutput) -> String {
+    let h = st.headline.as_deref().and_then(|m| headline(m, &st.rows));
+    match h {
+        Some(h) => format!(
+            "<td><code>{}</code> [{}]</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>",
+            esc(&h.metric),
+            esc(&h.unit),
+            h.reference.map_or("–".into(), |r| sig_trim(r, DIGITS)),
+            scheme_cell(&h, "paper"),
+            scheme_cell(&h, "riemann"),
+            esc(h.bound.as_deref().unwrap_or("–"))
+        ),
+        None => "<td>–</td><td>–</td><td>–</td><td>–</td><td>–</td>".into(),
+    }
+}
+
 /// The front page: provenance, verdict, one scoreboard row per study.
 pub fn index_html(p: &Provenance, studies: &[StudyOutput]) -> String {
     let n_rows: usize = studies.iter().map(|s| s.rows.len()).sum();
@@ -168,7 +200,8 @@ pub fn index_html(p: &Provenance, studies: &[StudyOutput]) -> String {
     if p.performance_cases {
         s.push_str("<p>Whole runs of shipped cases beside PySPH (wall time, steps, Δt limits, context switches): <a href=\"performance/cases.md\">performance/cases.md</a>, made by <code>sph bench --cases --report</code>.</p>\n");
     }
-    s.push_str("<table>\n<tr><th>study</th><th>what it checks</th><th>runs</th><th>checks</th><th>failed</th><th>failing metrics (checks)</th><th>first plot</th></tr>\n");
+    s.push_str("<p>Headline: the study's metric at its finest Δx, the first run there per scheme (✗: its bound fails); <i>paper</i> is the reference value the study compares it with.</p>\n");
+    s.push_str("<table>\n<tr><th>study</th><th>what it checks</th><th>headline</th><th>paper</th><th>ours, paper's scheme</th><th>ours, modern scheme</th><th>bound</th><th>runs</th><th>checks failed</th><th>failing metrics (checks)</th><th>first plot</th></tr>\n");
     for st in studies {
         let failed = st.rows.iter().filter(|r| !r.pass).count();
         let runs: usize = st.codes.iter().map(|(_, n)| n).sum();
@@ -179,13 +212,14 @@ pub fn index_html(p: &Provenance, studies: &[StudyOutput]) -> String {
             .unwrap_or_default();
         let _ = writeln!(
             s,
-            "<tr{}><td><a href=\"{1}/index.html\">{1}</a></td><td>{2}</td><td>{3}</td><td>{4}</td><td>{5}</td><td>{6}</td><td>{7}</td></tr>",
+            "<tr{}><td><a href=\"{1}/index.html\">{1}</a></td><td>{2}</td>{3}<td>{4}</td><td>{5} of {6}</td><td>{7}</td><td>{8}</td></tr>",
             if failed == 0 { "" } else { " class=\"fail\"" },
             esc(&st.name),
             esc(&st.title),
+            headline_cells(st),
             runs,
-            st.rows.len(),
             failed,
+            st.rows.len(),
             failing_metrics(st),
             thumb
         );
@@ -228,6 +262,7 @@ mod tests {
             plots: vec![("p".into(), "s/p.svg".into())],
             rows: vec![row(true), row(false)],
             codes: vec![("old".into(), 2)],
+            headline: None,
         };
         let p = Provenance {
             commit: "abc123".into(),
@@ -251,6 +286,39 @@ mod tests {
 
     /// The front page's size does not grow with the number of checks.
     #[test]
+    fn scoreboard_shows_the_paper_and_each_scheme() {
+        let row = |run: &str, scheme: &str, value: f64, pass: bool| SummaryRow {
+            study: "s".into(),
+            metric: "err".into(),
+            params: format!("run {run}: scheme={scheme}, dx [m]=0.02"),
+            value,
+            unit: "%".into(),
+            reference: Some(1.51),
+            bound: Some("< 1".into()),
+            pass,
+            ci95: None,
+        };
+        let st = StudyOutput {
+            name: "s".into(),
+            title: "S".into(),
+            description: String::new(),
+            method: String::new(),
+            tables: vec![],
+            plots: vec![],
+            rows: vec![row("a", "paper", 1.32, false), row("b", "riemann", 0.36, true)],
+            codes: vec![],
+            headline: Some("err".into()),
+        };
+        let cells = headline_cells(&st);
+        assert_eq!(
+            cells,
+            "<td><code>err</code> [%]</td><td>1.51</td><td>1.32 ✗ <span class=\"r\">a</span></td><td>0.36 <span class=\"r\">b</span></td><td>&lt; 1</td>"
+        );
+        let none = StudyOutput { headline: None, ..st };
+        assert_eq!(headline_cells(&none).matches("<td>–</td>").count(), 5);
+    }
+
+    #[test]
     fn front_page_stays_small_with_many_checks() {
         let rows: Vec<SummaryRow> = (0..20_000)
             .map(|k| SummaryRow {
@@ -265,7 +333,7 @@ mod tests {
                 ci95: None,
             })
             .collect();
-        let st = StudyOutput { name: "s".into(), title: "S".into(), description: String::new(), method: String::new(), tables: vec![], plots: vec![], rows, codes: vec![] };
+        let st = StudyOutput { name: "s".into(), title: "S".into(), description: String::new(), method: String::new(), tables: vec![], plots: vec![], rows, codes: vec![], headline: None };
         let p = Provenance { commit: "c".into(), date: "d".into(), profile: Profile::Standard, command: "verify".into(), performance: false, performance_cases: false };
         let h = index_html(&p, std::slice::from_ref(&st));
         assert!(h.len() < 10_000, "{} bytes", h.len());

@@ -1,6 +1,7 @@
 //! The verification harness behind the `verify` binary (issue 3).
 //!
-//! A study is data: a TOML file in `verification/studies/` names a base case, the
+//! A study is data: a TOML file in `verification/studies/` (read by `study_load`,
+//! checked by `study_check`) names a base case, the
 //! parameters swept per profile, the metrics, the reference each metric is compared
 //! with, the acceptance bounds and the plots (`study`). `plan` expands a study into
 //! runs (one `--set` list each, the run folder named from the overrides), `runner`
@@ -10,20 +11,24 @@
 //! `evaluate` compares them with references and bounds (`summary`), `study_report`
 //! writes each study's tables and `study_plots` its plots (both from a
 //! `study_ctx::Ctx`), `index` the top-level `index.html`, and
-//! `shard` the `--shard I/N` manifests and `verify merge`. `app` ties it together.
+//! `shard` the `--shard I/N` manifests and `verify merge`. `app` ties it together;
+//! `quotes` checks the numbers the docs quote against `summary.json`.
 
 pub mod analysis;
 pub mod app;
 pub mod evaluate;
 pub mod index;
 pub mod plan;
+pub mod quotes;
 pub mod reference;
 pub mod result;
 pub mod runner;
+pub mod scoreboard;
 pub mod shard;
 pub mod snapshots;
 pub mod study;
 pub mod study_check;
+pub mod study_load;
 pub mod study_ctx;
 pub mod study_plots;
 pub mod study_report;

@@ -5,6 +5,7 @@
 //! `OUT/STUDY/runs/PROFILE/`. Every run's case is loaded and validated here, so a
 //! bad override fails before anything runs.
 
+pub use super::study::Coord;
 use super::study::{Axis, Study};
 use super::study_check::axis_id;
 use super::Profile;
@@ -16,17 +17,6 @@ use std::path::{Path, PathBuf};
 pub const NAME_SEP: &str = "__";
 /// Name of a run when the profile sweeps nothing.
 pub const BASE_NAME: &str = "base";
-
-/// A run's position along one axis.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Coord {
-    /// The axis key (`numerics.dx`) or variant-axis name (`wall`).
-    pub axis: String,
-    /// The value as text (`0.05`, `adami`).
-    pub label: String,
-    /// The value as a number, for numeric axes.
-    pub value: Option<f64>,
-}
 
 /// One run of a study.
 #[derive(Debug, Clone)]

@@ -3,7 +3,7 @@
 //! built from these alone, so `verify merge` needs no frames.
 
 use super::analysis::Measured;
-use super::plan::Coord;
+use super::study::Coord;
 use super::Profile;
 use crate::error::{Result, SphError};
 use crate::output::{write_atomic, RunSummary};

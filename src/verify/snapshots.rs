@@ -11,13 +11,13 @@
 //! is used and its own time is recorded. A time past the end of the run (a run
 //! that stopped early) yields no snapshot.
 
+pub use super::analysis::measured::Snapshot;
 use super::analysis::Measured;
 use super::study::{PlotKind, PlotSpec, StudyFile};
 use crate::case::Case;
 use crate::error::{Result, SphError};
 use crate::output::RunSummary;
 use crate::particles::{Particles, Phase};
-use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// Fields a snapshot may be coloured by: (name, label with unit).
@@ -39,21 +39,6 @@ pub fn field_of(p: &PlotSpec) -> &str {
 /// Label with unit of a field name.
 pub fn field_label(name: &str) -> &'static str {
     FIELDS.iter().find(|(n, _)| *n == name).map_or("value", |(_, l)| l)
-}
-
-/// One snapshot.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Snapshot {
-    /// Index of the `[[plot]]` entry that asked for it.
-    pub plot: usize,
-    /// The requested time, in the plot's time unit (s, or the scale's: τ).
-    pub requested: f64,
-    /// Time of the frame used [s].
-    pub t: f64,
-    /// The coloured field (`phase`: 0 water, 1 air, 2 wall).
-    pub field: String,
-    /// [x [m], z [m], value] per particle (walls only when coloured by phase).
-    pub points: Vec<[f32; 3]>,
 }
 
 /// Value of `field` for particle `i`; None when the particle is not drawn.

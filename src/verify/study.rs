@@ -8,6 +8,7 @@
 //! analysis = "hydrostatic"             # which metrics the runs yield
 //! set = ["time.output_interval=0.1"]   # --set overrides for every run
 //! metrics = ["finished", "mean_error_26", "max_speed_end"]
+//! headline = "mean_error_26"           # front page: its value per scheme (default: convergence.metric)
 //!
 //! [profile.quick]                      # quick, standard and paper are all required
 //! set = ["time.end=0.5"]
@@ -68,12 +69,8 @@
 
 use super::analysis::AnalysisKind;
 use super::Profile;
-use crate::error::{Result, SphError};
 use serde::Deserialize;
-use std::path::{Path, PathBuf};
-
-/// Largest study file accepted [bytes].
-pub const MAX_STUDY_BYTES: u64 = 1 << 20;
+use std::path::PathBuf;
 
 /// A whole study file.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -111,6 +108,10 @@ pub struct StudyInfo {
     pub set: Vec<String>,
     /// Metrics tabulated and checked (names the analysis defines).
     pub metrics: Vec<String>,
+    /// The metric the front page's scoreboard shows, per scheme at the finest Δx
+    /// (a metric or curve norm; default: the convergence metric, if any).
+    #[serde(default)]
+    pub headline: Option<String>,
 }
 
 /// `[profile.*]`: all three are required.
@@ -225,9 +226,9 @@ pub struct CurveReference {
 }
 
 impl CurveReference {
-    /// Whether this curve compares `run` (its `variant`, if set, is one of the run's coordinates).
-    pub fn applies_to(&self, run: &super::result::RunResult) -> bool {
-        self.variant.as_ref().is_none_or(|v| run.coords.iter().any(|k| &k.label == v))
+    /// Whether this curve compares a run at `coords` (its `variant`, if set, is one of them).
+    pub fn applies_to(&self, coords: &[Coord]) -> bool {
+        self.variant.as_ref().is_none_or(|v| coords.iter().any(|k| &k.label == v))
     }
     /// The label as the report and plots show it: `label`, plus the shift when
     /// `x_shift` ≠ 0, e.g. "M&M (simulated time shifted by +0.175 in T_sqrt2g_over_a)".
@@ -307,9 +308,9 @@ impl Bound {
     pub fn applies(&self, p: Profile) -> bool {
         self.profiles.as_ref().is_none_or(|v| v.contains(&p))
     }
-    /// Whether the bound checks `run` (it has every one of `variants` among its coordinates).
-    pub fn applies_to(&self, run: &super::result::RunResult) -> bool {
-        self.variants.as_ref().is_none_or(|vs| vs.iter().all(|v| run.coords.iter().any(|k| &k.label == v)))
+    /// Whether the bound checks a run at `coords` (every one of `variants` is among them).
+    pub fn applies_to(&self, coords: &[Coord]) -> bool {
+        self.variants.as_ref().is_none_or(|vs| vs.iter().all(|v| coords.iter().any(|k| &k.label == v)))
     }
 }
 
@@ -372,7 +373,18 @@ impl PlotSpec {
     }
 }
 
-/// A loaded, validated study.
+/// A run's position along one sweep axis.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Coord {
+    /// The axis key (`numerics.dx`) or variant-axis name (`wall`).
+    pub axis: String,
+    /// The value as text (`0.05`, `adami`).
+    pub label: String,
+    /// The value as a number, for numeric axes.
+    pub value: Option<f64>,
+}
+
+/// A loaded, validated study (`study_load` reads it).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Study {
     pub spec: StudyFile,
@@ -390,65 +402,4 @@ impl Study {
     pub fn file_label(&self) -> String {
         self.file.display().to_string()
     }
-}
-
-/// Read and validate one study file.
-pub fn load_study(path: &Path) -> Result<Study> {
-    let file = path.display().to_string();
-    let unreadable = |e: std::io::Error| SphError::input(&file, "(file)", format!("cannot read the study file: {e}"));
-    let meta = std::fs::metadata(path).map_err(unreadable)?;
-    if meta.len() > MAX_STUDY_BYTES {
-        return Err(SphError::input(
-            &file,
-            "(file)",
-            format!("{} bytes is larger than the {MAX_STUDY_BYTES} bytes a study file may have", meta.len()),
-        ));
-    }
-    let text = std::fs::read_to_string(path).map_err(unreadable)?;
-    let spec = parse_study(&text, &file)?;
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let case_path = dir.join(&spec.study.case);
-    Ok(Study {
-        spec,
-        file: path.to_path_buf(),
-        case_path,
-    })
-}
-
-/// Parse and validate study text; `file` names it in errors.
-pub fn parse_study(text: &str, file: &str) -> Result<StudyFile> {
-    let table: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| SphError::input(file, "(syntax)", e.to_string().trim_end().to_string()))?;
-    let spec: StudyFile = serde_path_to_error::deserialize(table).map_err(|e| {
-        let path = e.path().to_string();
-        let inner = e.into_inner();
-        SphError::input(file, if path == "." { "(top level)".to_string() } else { path }, inner.message().to_string())
-    })?;
-    super::study_check::validate(&spec, file)?;
-    Ok(spec)
-}
-
-/// Every `*.toml` in `dir`, sorted by file name, loaded.
-pub fn load_studies(dir: &Path) -> Result<Vec<Study>> {
-    let rd = std::fs::read_dir(dir).map_err(|e| SphError::Usage(format!("--studies {}: {e}", dir.display())))?;
-    let mut paths: Vec<PathBuf> = rd
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    paths.sort();
-    if paths.is_empty() {
-        return Err(SphError::Usage(format!("--studies {}: no study files (*.toml) there", dir.display())));
-    }
-    let studies: Vec<Study> = paths.iter().map(|p| load_study(p)).collect::<Result<_>>()?;
-    for (k, s) in studies.iter().enumerate() {
-        if let Some(o) = studies[..k].iter().find(|o| o.name() == s.name()) {
-            return Err(SphError::input(
-                s.file_label(),
-                "study.name",
-                format!("`{}` is already the name of {}", s.name(), o.file_label()),
-            ));
-        }
-    }
-    Ok(studies)
 }

@@ -287,6 +287,11 @@ fn check_plots(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<()> {
             ));
         }
     }
+    if let Some(h) = &spec.study.headline {
+        if !metrics.contains(h) {
+            return Err(err(file, "study.headline", format!("`{h}` is not in study.metrics nor a curve norm")));
+        }
+    }
     let scales: Vec<&str> = kind.scales().iter().map(|m| m.name).collect();
     for (k, p) in spec.plot.iter().enumerate() {
         let field = format!("plot[{k}]");

@@ -37,6 +37,8 @@ pub struct StudyOutput {
     pub rows: Vec<SummaryRow>,
     /// (code that ran the simulations, number of runs), in order of first use.
     pub codes: Vec<(String, usize)>,
+    /// The scoreboard's metric (`study.headline`, else the convergence metric).
+    pub headline: Option<String>,
 }
 
 fn status_word(r: &RunResult) -> &'static str {
@@ -316,7 +318,7 @@ fn paper_vs_code_table(c: &Ctx, orders: &[OrderFit]) -> Table {
     }
     for cr in &c.study.spec.curve {
         let unit = unit_of(c.study, &cr.metric);
-        for r in c.runs.iter().filter(|r| cr.applies_to(r)) {
+        for r in c.runs.iter().filter(|r| cr.applies_to(&r.coords)) {
             let (xs, ys) = curve_points(cr, c.refs, &r.measured.scales);
             let col = r.measured.series.columns.get(&cr.metric).cloned().unwrap_or_default();
             for (x, y) in xs.iter().zip(&ys) {
@@ -611,5 +613,6 @@ pub fn write_study(study: &Study, profile: Profile, refs: &RefData, runs: &[RunR
         plots,
         rows: summary_rows(study, profile, refs, runs, &orders),
         codes: codes(runs),
+        headline: study.spec.study.headline.clone().or_else(|| study.spec.convergence.as_ref().map(|c| c.metric.clone())),
     })
 }

@@ -4,14 +4,16 @@
 //! that states a run's parameters in every row and table.
 
 use crate::output::RunSummary;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct SummaryRow {
     pub study: String,
     pub metric: String,
     /// The parameters that produced the value (run, Δx, χ, ...), as text.
     pub params: String,
+    /// NaN (written as `null`) where the metric could not be measured.
+    #[serde(deserialize_with = "nan_if_null")]
     pub value: f64,
     pub unit: String,
     /// The reference value (paper, analytical, experiment), if any.
@@ -25,6 +27,11 @@ pub struct SummaryRow {
     /// through two points.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ci95: Option<[f64; 2]>,
+}
+
+/// `null` (how serde_json writes NaN) read back as NaN.
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// A serde enum's name as written in case files ("repulsive").

@@ -17,8 +17,25 @@ pub struct Measured {
     pub profile: Option<ProfileData>,
     /// Particle snapshots the study's `snapshots` plots asked for.
     #[serde(default)]
-    pub snapshots: Vec<crate::verify::snapshots::Snapshot>,
+    pub snapshots: Vec<Snapshot>,
 }
+
+/// One particle snapshot (taken by `verify::snapshots`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    /// Index of the `[[plot]]` entry that asked for it.
+    pub plot: usize,
+    /// The requested time, in the plot's time unit (s, or the scale's: τ).
+    pub requested: f64,
+    /// Time of the frame used [s].
+    pub t: f64,
+    /// The coloured field (`phase`: 0 water, 1 air, 2 wall).
+    pub field: String,
+    /// [x [m], z [m], value] per particle (walls only when coloured by phase).
+    pub points: Vec<[f32; 3]>,
+}
+
+
 
 /// A further reference curve of a profile, drawn beside the first.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
