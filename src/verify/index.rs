@@ -240,29 +240,34 @@ pub fn study_html(p: &Provenance, st: &StudyOutput) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[test]
-    fn page_states_provenance_and_marks_failures() {
-        let row = |pass| SummaryRow {
-            study: "s".into(),
-            metric: "m<1>".into(),
-            params: "dx=0.1 m".into(),
-            value: 1.0,
-            unit: "%".into(),
-            reference: Some(2.0),
-            bound: Some("< 0.5".into()),
-            pass,
-            ci95: None,
-        };
-        let st = StudyOutput {
+
+    fn row(metric: &str, params: String, value: f64, reference: Option<f64>, pass: bool) -> SummaryRow {
+        SummaryRow { study: "s".into(), metric: metric.into(), params, value, unit: "%".into(), reference, bound: Some("< 1".into()), pass, ci95: None }
+    }
+
+    fn study(rows: Vec<SummaryRow>, headline: Option<&str>) -> StudyOutput {
+        StudyOutput {
             name: "s".into(),
             title: "S".into(),
             description: String::new(),
+            method: String::new(),
+            tables: vec![],
+            plots: vec![],
+            rows,
+            codes: vec![],
+            headline: headline.map(String::from),
+        }
+    }
+
+    #[test]
+    fn page_states_provenance_and_marks_failures() {
+        let r = |pass| row("m<1>", "dx=0.1 m".into(), 1.0, Some(2.0), pass);
+        let st = StudyOutput {
             method: "how".into(),
             tables: vec![("t".into(), "s/results.md".into())],
             plots: vec![("p".into(), "s/p.svg".into())],
-            rows: vec![row(true), row(false)],
             codes: vec![("old".into(), 2)],
-            headline: None,
+            ..study(vec![r(true), r(false)], None)
         };
         let p = Provenance {
             commit: "abc123".into(),
@@ -284,56 +289,24 @@ mod tests {
         }
     }
 
-    /// The front page's size does not grow with the number of checks.
     #[test]
     fn scoreboard_shows_the_paper_and_each_scheme() {
-        let row = |run: &str, scheme: &str, value: f64, pass: bool| SummaryRow {
-            study: "s".into(),
-            metric: "err".into(),
-            params: format!("run {run}: scheme={scheme}, dx [m]=0.02"),
-            value,
-            unit: "%".into(),
-            reference: Some(1.51),
-            bound: Some("< 1".into()),
-            pass,
-            ci95: None,
-        };
-        let st = StudyOutput {
-            name: "s".into(),
-            title: "S".into(),
-            description: String::new(),
-            method: String::new(),
-            tables: vec![],
-            plots: vec![],
-            rows: vec![row("a", "paper", 1.32, false), row("b", "riemann", 0.36, true)],
-            codes: vec![],
-            headline: Some("err".into()),
-        };
-        let cells = headline_cells(&st);
+        let r = |run: &str, scheme: &str, value: f64, pass: bool| row("err", format!("run {run}: scheme={scheme}, dx [m]=0.02"), value, Some(1.51), pass);
+        let st = study(vec![r("a", "paper", 1.32, false), r("b", "riemann", 0.36, true)], Some("err"));
         assert_eq!(
-            cells,
+            headline_cells(&st),
             "<td><code>err</code> [%]</td><td>1.51</td><td>1.32 ✗ <span class=\"r\">a</span></td><td>0.36 <span class=\"r\">b</span></td><td>&lt; 1</td>"
         );
         let none = StudyOutput { headline: None, ..st };
         assert_eq!(headline_cells(&none).matches("<td>–</td>").count(), 5);
     }
 
+    /// The front page's size does not grow with the number of checks.
     #[test]
     fn front_page_stays_small_with_many_checks() {
-        let rows: Vec<SummaryRow> = (0..20_000)
-            .map(|k| SummaryRow {
-                study: "s".into(),
-                metric: format!("metric_{}", k % 7),
-                params: format!("scheme=paper, dx [m]={k}, h/dx [-]=1.3, c0_water [m/s]=22.1"),
-                value: k as f64,
-                unit: "-".into(),
-                reference: None,
-                bound: Some("< 1".into()),
-                pass: k % 3 != 0,
-                ci95: None,
-            })
-            .collect();
-        let st = StudyOutput { name: "s".into(), title: "S".into(), description: String::new(), method: String::new(), tables: vec![], plots: vec![], rows, codes: vec![], headline: None };
+        let rows: Vec<SummaryRow> =
+            (0..20_000).map(|k| row(&format!("metric_{}", k % 7), format!("scheme=paper, dx [m]={k}, h/dx [-]=1.3, c0_water [m/s]=22.1"), k as f64, None, k % 3 != 0)).collect();
+        let st = study(rows, None);
         let p = Provenance { commit: "c".into(), date: "d".into(), profile: Profile::Standard, command: "verify".into(), performance: false, performance_cases: false };
         let h = index_html(&p, std::slice::from_ref(&st));
         assert!(h.len() < 10_000, "{} bytes", h.len());
