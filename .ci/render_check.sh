@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The report as a reviewer opens it (report issue): the front page under 300 kB,
 # and, in headless Chromium, the front page and every study page load and show
-# their tables (the scoreboard has a row per study; a study page its checks).
+# their tables (the scoreboard has a row per study; a study page its checks), no
+# page is wider than a 1280-pixel window, every local link and image is there, and
+# every plot draws something.
 # Chromium is installed with apt-get where it is missing; where it cannot be
 # installed the size check still runs and the render check says it was skipped.
 set -euo pipefail
@@ -25,4 +27,23 @@ if [ "$rows" -ne $((studies + 1)) ]; then echo "the scoreboard should have a hea
 for page in "$out"/*/index.html; do
     if ! dom "$page" | grep -q '<h3>Checks</h3>'; then echo "study page ${page} did not render its checks"; exit 1; fi
 done
-echo "render check passed: front page and ${studies} study pages"
+# links and plots (no browser needed)
+for page in "$index" "$out"/*/index.html; do
+    dir=$(dirname "$page")
+    for ref in $(grep -oE '(href|src)="[^"#:]+"' "$page" | sed -E 's/^(href|src)="//; s/"$//' | sort -u); do
+        if [ ! -e "$dir/$ref" ]; then echo "broken link in ${page}: ${ref}"; exit 1; fi
+        case "$ref" in
+            *.svg) if ! grep -qE '<(path|polyline|circle|rect|line)' "$dir/$ref"; then echo "empty plot ${dir}/${ref} (linked from ${page})"; exit 1; fi ;;
+        esac
+    done
+done
+# width: a copy of each page with a probe script that records how far the page is
+# wider than the window (≤ 0 when it fits; a vertical scroll bar makes it negative)
+for page in "$index" "$out"/*/index.html; do
+    probe="$(dirname "$page")/.width_probe.html"
+    { cat "$page"; echo "<script>document.body.setAttribute('data-overflow', String(document.documentElement.scrollWidth - window.innerWidth));</script>"; } > "$probe"
+    over=$(chromium --headless --no-sandbox --disable-gpu --window-size=1280,1000 --dump-dom "file://$(realpath "$probe")" 2>/dev/null | grep -oE 'data-overflow="-?[0-9]+"' | grep -oE -- '-?[0-9]+' || echo "?")
+    rm -f "$probe"
+    if [ "$over" = "?" ] || [ "$over" -gt 0 ]; then echo "page ${page} is ${over} px wider than a 1280 px window"; exit 1; fi
+done
+echo "render check passed: front page and ${studies} study pages (links, plots, width)"
