@@ -33,6 +33,7 @@ pub mod report;
 pub mod resume;
 pub mod run;
 pub mod scheme;
+pub mod stability;
 pub mod timestep;
 pub mod verify;
 

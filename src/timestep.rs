@@ -27,7 +27,8 @@ use serde::{Deserialize, Serialize};
 /// oscillation from nothing (a viscous Laplace drop at rest reached 0.2 m/s);
 /// 0.1 keeps a margin of 12 % or more over h/Δx ∈ [1, 3]. The limit binds only
 /// in very viscous runs (for water and air at Δx ≥ 1 mm it is ≥ 0.1 s), so the
-/// paper's cases are unaffected. Test: `tests/physics.rs`.
+/// paper's cases are unaffected. The eigenvalues: `stability::viscous_lambda_min`
+/// (faer; `cargo run --release --example viscous_spectrum`). Test: `tests/physics.rs`.
 pub const VISCOUS_LIMIT: f64 = 0.1;
 
 /// Which limit set Δt.
