@@ -46,4 +46,14 @@ for page in "$index" "$out"/*/index.html; do
     rm -f "$probe"
     if [ "$over" = "?" ] || [ "$over" -gt 0 ]; then echo "page ${page} is ${over} px wider than a 1280 px window"; exit 1; fi
 done
+# screenshots of the front page and the first study page, for a reviewer's eye
+shots="${RENDER_SHOTS:-target/render_check}"
+mkdir -p "$shots"
+first=$(ls "$out"/*/index.html | head -1)
+chromium --headless --no-sandbox --disable-gpu --window-size=1280,1600 --screenshot="$shots/front_page.png" "file://$(realpath "$index")" >/dev/null 2>&1 || true
+chromium --headless --no-sandbox --disable-gpu --window-size=1280,1600 --screenshot="$shots/study_page.png" "file://$(realpath "$first")" >/dev/null 2>&1 || true
+for png in "$shots/front_page.png" "$shots/study_page.png"; do
+    if [ ! -s "$png" ]; then echo "no screenshot ${png}"; exit 1; fi
+done
+echo "screenshots: $shots/front_page.png, $shots/study_page.png"
 echo "render check passed: front page and ${studies} study pages (links, plots, width)"
