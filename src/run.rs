@@ -109,24 +109,6 @@ pub struct RunOutcome {
     pub frame_times: Vec<f64>,
 }
 
-/// The first fluid particle whose state is not finite or lies outside the domain.
-pub fn check_state(p: &Particles, d: &crate::case::schema::Domain) -> Option<(usize, String)> {
-    (0..p.n_fluid).find_map(|i| {
-        let vals = [p.x[i], p.z[i], p.vx[i], p.vz[i], p.rho[i], p.p[i], p.conc[i]];
-        if vals.iter().any(|v| !v.is_finite()) {
-            return Some((i, format!("non-finite state (x, z, vx, vz, rho, p, C) = {vals:?}")));
-        }
-        if p.rho[i] <= 0.0 {
-            return Some((i, format!("non-positive density {}", p.rho[i])));
-        }
-        let (x, z) = (p.x[i], p.z[i]);
-        if x < d.x_min || x > d.x_max || z < d.z_min || z > d.z_max {
-            return Some((i, format!("left the domain at ({x:.6}, {z:.6}) m")));
-        }
-        None
-    })
-}
-
 fn per_phase<T>(f: impl Fn(Phase) -> T, phases: &[Phase]) -> BTreeMap<String, T> {
     phases.iter().map(|&ph| (ph.name().to_string(), f(ph))).collect()
 }
@@ -250,7 +232,7 @@ impl<'a> Session<'a> {
             let dt0 = *st.dt_first.get_or_insert(ts.dt);
             st.dt_min = st.dt_min.min(ts.dt);
             st.dt_max = st.dt_max.max(ts.dt);
-            if let Some((i, msg)) = check_state(p, &self.case.domain) {
+            if let Some((i, msg)) = crate::state_check::check_state(p, &self.case.domain) {
                 integ.restore_previous(p);
                 crate::rates::update_pressure(p, params);
                 failure = Some(SphError::Blowup { step: integ.step, t: integ.t, particle: p.id[i] as usize, phase: p.phase[i].name(), message: msg });

@@ -18,7 +18,7 @@
 //! writes the shortest representation that parses back to the same bits and the
 //! crate enables its `float_roundtrip` parser (tested below, including −0 and
 //! subnormals). Non-finite numbers cannot occur: a checkpoint is only written
-//! after a step whose state passed `run::check_state`.
+//! after a step whose state passed `state_check::check_state`.
 //!
 //! A file that is truncated, has a wrong magic, version, length or checksum, or
 //! does not decode is *corrupt*: [`newest_valid`] skips it in favour of the next
