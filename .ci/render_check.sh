@@ -20,15 +20,17 @@ if ! command -v chromium >/dev/null 2>&1; then
     exit 0
 fi
 dom() { chromium --headless --no-sandbox --disable-gpu --dump-dom "file://$(realpath "$1")" 2>/dev/null; }
-studies=$(find "$out" -mindepth 2 -maxdepth 2 -name index.html | wc -l)
+# the study pages the front page links to (a nested report such as paper/ is not one)
+pages=$(grep -oE 'href="[^"/]+/index.html"' "$index" | sed -E 's/^href="//; s/"$//' | sort -u | sed "s|^|$out/|")
+studies=$(echo "$pages" | grep -c . || true)
 rows=$(dom "$index" | grep -c '<tr' || true)
 echo "front page rendered: ${rows} table rows for ${studies} study pages"
 if [ "$rows" -ne $((studies + 1)) ]; then echo "the scoreboard should have a header and one row per study"; exit 1; fi
-for page in "$out"/*/index.html; do
+for page in $pages; do
     if ! dom "$page" | grep -q '<h3>Checks</h3>'; then echo "study page ${page} did not render its checks"; exit 1; fi
 done
 # links and plots (no browser needed)
-for page in "$index" "$out"/*/index.html; do
+for page in "$index" $pages; do
     dir=$(dirname "$page")
     for ref in $(grep -oE '(href|src)="[^"#:]+"' "$page" | sed -E 's/^(href|src)="//; s/"$//' | sort -u); do
         if [ ! -e "$dir/$ref" ]; then echo "broken link in ${page}: ${ref}"; exit 1; fi
@@ -39,7 +41,7 @@ for page in "$index" "$out"/*/index.html; do
 done
 # width: a copy of each page with a probe script that records how far the page is
 # wider than the window (≤ 0 when it fits; a vertical scroll bar makes it negative)
-for page in "$index" "$out"/*/index.html; do
+for page in "$index" $pages; do
     probe="$(dirname "$page")/.width_probe.html"
     { cat "$page"; echo "<script>document.body.setAttribute('data-overflow', String(document.documentElement.scrollWidth - window.innerWidth));</script>"; } > "$probe"
     over=$(chromium --headless --no-sandbox --disable-gpu --window-size=1280,1000 --dump-dom "file://$(realpath "$probe")" 2>/dev/null | grep -oE 'data-overflow="-?[0-9]+"' | grep -oE -- '-?[0-9]+' || echo "?")
@@ -49,7 +51,7 @@ done
 # screenshots of the front page and the first study page, for a reviewer's eye
 shots="${RENDER_SHOTS:-target/render_check}"
 mkdir -p "$shots"
-first=$(ls "$out"/*/index.html | head -1)
+first=$(echo "$pages" | head -1)
 chromium --headless --no-sandbox --disable-gpu --window-size=1280,1600 --screenshot="$shots/front_page.png" "file://$(realpath "$index")" >/dev/null 2>&1 || true
 chromium --headless --no-sandbox --disable-gpu --window-size=1280,1600 --screenshot="$shots/study_page.png" "file://$(realpath "$first")" >/dev/null 2>&1 || true
 for png in "$shots/front_page.png" "$shots/study_page.png"; do

@@ -122,7 +122,7 @@ fn study_section(st: &StudyOutput, commit: &str) -> String {
     s
 }
 
-const STYLE: &str = "<style>body{font-family:sans-serif;max-width:80em;margin:1em auto;padding:0 1em}table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #999;padding:2px 6px;text-align:left;vertical-align:top}tr.fail{background:#fdd}td.p{font-size:80%;color:#444}figure{display:inline-block;margin:0.5em}figcaption{max-width:600px;font-size:85%}p.m{font-size:90%;color:#333}img.t{border:1px solid #ccc}span.r{font-size:75%;color:#555}</style>";
+const STYLE: &str = "<style>body{font-family:sans-serif;max-width:80em;margin:1em auto;padding:0 1em}table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #999;padding:2px 6px;text-align:left;vertical-align:top}tr.fail{background:#fdd}td.p{font-size:80%;color:#444}figure{display:inline-block;margin:0.5em}figcaption{max-width:600px;font-size:85%}p.m{font-size:90%;color:#333}img.t{border:1px solid #ccc}span.r{font-size:75%;color:#555;word-break:break-all}td code{word-break:break-all}</style>";
 
 fn head(title: &str) -> String {
     format!("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title>\n{STYLE}</head><body>\n", esc(title))
@@ -154,7 +154,7 @@ fn failing_metrics(st: &StudyOutput) -> String {
 fn scheme_cell(h: &Headline, scheme: &str) -> String {
     match h.schemes.iter().find(|v| v.scheme == scheme) {
         Some(v) => format!(
-            "{}{} <span class=\"r\">{}</span>",
+            "{}{}<br><span class=\"r\">{}</span>",
             sig_trim(v.value, DIGITS),
             if v.pass { "" } else { " ✗" },
             esc(&v.run)
@@ -208,7 +208,7 @@ pub fn index_html(p: &Provenance, studies: &[StudyOutput]) -> String {
         let thumb = st
             .plots
             .first()
-            .map(|(c, f)| format!("<a href=\"{0}/index.html\"><img class=\"t\" src=\"{1}\" alt=\"{2}\" width=\"160\"></a>", esc(&st.name), esc(f), esc(c)))
+            .map(|(c, f)| format!("<a href=\"{0}/index.html\"><img class=\"t\" src=\"{1}\" alt=\"{2}\" width=\"120\"></a>", esc(&st.name), esc(f), esc(c)))
             .unwrap_or_default();
         let _ = writeln!(
             s,
@@ -295,7 +295,7 @@ mod tests {
         let st = study(vec![r("a", "paper", 1.32, false), r("b", "riemann", 0.36, true)], Some("err"));
         assert_eq!(
             headline_cells(&st),
-            "<td><code>err</code> [%]</td><td>1.51</td><td>1.32 ✗ <span class=\"r\">a</span></td><td>0.36 <span class=\"r\">b</span></td><td>&lt; 1</td>"
+            "<td><code>err</code> [%]</td><td>1.51</td><td>1.32 ✗<br><span class=\"r\">a</span></td><td>0.36<br><span class=\"r\">b</span></td><td>&lt; 1</td>"
         );
         let none = StudyOutput { headline: None, ..st };
         assert_eq!(headline_cells(&none).matches("<td>–</td>").count(), 5);
