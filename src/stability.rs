@@ -41,18 +41,19 @@ pub fn viscous_lambda_min(lat: Lattice) -> f64 {
                 // r_ij = r_i − r_j with the neighbour at lattice offset (ox, oz); periodic
                 let (rx, rz) = (-(ox as f64) * dx, -(oz as f64) * dx);
                 let r2 = rx * rx + rz * rz;
-                if r2.sqrt() >= SUPPORT * h || r2.sqrt() >= 0.5 * size {
+                let r = r2.sqrt();
+                if r >= SUPPORT * h || r >= 0.5 * size {
                     continue;
                 }
                 let j = ((ix + ox).rem_euclid(n as i64) + (iz + oz).rem_euclid(n as i64) * n as i64) as usize;
                 // the bracket is linear in v_ij·r_ij: k = Π_ij at v_ij·r_ij = 1
                 let k = cleary_viscosity(ViscosityForm::Cleary, &ViscousPair { nu_i: nu, nu_j: nu, rho_i: rho, rho_j: rho, v_dot_r: 1.0, r2 }, h, eta2);
                 // dv_i/dt ⊃ −m_j Π_ij ∇_iW_ij = −m_j k F (v_ij·r_ij) r_ij
-                let c = -m * k * Wendland::grad_factor(r2.sqrt(), h);
-                let r = [rx, rz];
+                let c = -m * k * Wendland::grad_factor(r, h);
+                let rv = [rx, rz];
                 for p in 0..2 {
                     for q in 0..2 {
-                        let e = c * r[p] * r[q];
+                        let e = c * rv[p] * rv[q];
                         a[(2 * i + p, 2 * i + q)] += e;
                         a[(2 * i + p, 2 * j + q)] -= e;
                     }

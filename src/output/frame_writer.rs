@@ -31,8 +31,14 @@ struct Job {
     index: usize,
     particles: Particles,
     extra: Vec<OwnedColumn>,
-    /// The `.pvd` entries up to and including this frame (when `.vtu` is on).
+    /// The `.pvd` entries up to and including this frame, the last one naming its
+    /// `.vtu` file (when `.vtu` is on).
     pvd: Option<Vec<(f64, String)>>,
+}
+
+/// A frame file's name relative to the run folder.
+fn frame_name(index: usize, ext: &str) -> String {
+    format!("frames/frame_{index:05}.{ext}")
 }
 
 struct Worker {
@@ -59,10 +65,9 @@ impl std::fmt::Debug for FrameWriter {
 
 fn write_job(dir: &Path, job: &Job) -> Result<()> {
     let cols: Vec<ExtraColumn> = job.extra.iter().map(|c| ExtraColumn { header: c.header, name: c.name, values: &c.values }).collect();
-    let k = job.index;
-    write_atomic(&dir.join(format!("frames/frame_{k:05}.csv")), frame_csv_with(&job.particles, &cols).as_bytes())?;
-    if let Some(pvd) = &job.pvd {
-        write_atomic(&dir.join(format!("frames/frame_{k:05}.vtu")), vtu_document(&job.particles, &cols).as_bytes())?;
+    write_atomic(&dir.join(frame_name(job.index, "csv")), frame_csv_with(&job.particles, &cols).as_bytes())?;
+    if let Some((pvd, (_, vtu))) = job.pvd.as_ref().and_then(|e| Some((e, e.last()?))) {
+        write_atomic(&dir.join(vtu), vtu_document(&job.particles, &cols).as_bytes())?;
         write_atomic(&dir.join("frames.pvd"), pvd_document(pvd).as_bytes())?;
     }
     Ok(())
@@ -114,13 +119,13 @@ impl FrameWriter {
     }
 
     /// Hand over one frame at time t [s] (particles in the order to write) with
-    /// extra columns; returns the CSV path it will have.
-    pub fn write(&mut self, particles: Particles, t: f64, extra: Vec<OwnedColumn>) -> Result<PathBuf> {
+    /// extra columns.
+    pub fn write(&mut self, particles: Particles, t: f64, extra: Vec<OwnedColumn>) -> Result<()> {
         if self.failed.is_some() {
             return Err(self.error());
         }
         let index = self.entries.len();
-        let name = if self.vtu { format!("frames/frame_{index:05}.vtu") } else { String::new() };
+        let name = if self.vtu { frame_name(index, "vtu") } else { String::new() };
         self.entries.push((t, name));
         let job = Job { index, particles, extra, pvd: self.vtu.then(|| self.entries.clone()) };
         let worker = match &self.worker {
@@ -139,7 +144,7 @@ impl FrameWriter {
             // the thread stopped on an error: collect it
             self.flush()?;
         }
-        Ok(self.dir.join(format!("frames/frame_{index:05}.csv")))
+        Ok(())
     }
 
     /// Wait until every frame handed over is written; the first write error.

@@ -263,9 +263,14 @@ pub fn convergence(study: &Study, refs: &RefData, runs: &[RunResult]) -> Vec<Ord
         .collect()
 }
 
+/// How the parameters of a summary row of run `name` begin: `run NAME:`.
+pub fn run_prefix(name: &str) -> String {
+    format!("run {name}:")
+}
+
 /// Parameters of a run, for summary rows.
 pub fn run_params(run: &RunResult) -> String {
-    format!("run {}: {}", run.run, solver_text(&run.summary))
+    format!("{} {}", run_prefix(&run.run), solver_text(&run.summary))
 }
 
 /// Every summary row of a study: each metric of each run, then the observed orders.

@@ -7,7 +7,7 @@
 //! shows only the run parameters in which its run differs from the study's others
 //! (the common ones are stated once).
 
-use super::scoreboard::{headline, Headline};
+use super::scoreboard::Headline;
 use super::study_report::StudyOutput;
 use super::summary::SummaryRow;
 use super::Profile;
@@ -165,15 +165,14 @@ fn scheme_cell(h: &Headline, scheme: &str) -> String {
 
 /// The headline cells: metric, the paper's, ours per scheme, bound.
 fn headline_cells(st: &StudyOutput) -> String {
-    let h = st.headline.as_deref().and_then(|m| headline(m, &st.rows));
-    match h {
+    match &st.headline {
         Some(h) => format!(
             "<td><code>{}</code> [{}]</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>",
             esc(&h.metric),
             esc(&h.unit),
             h.reference.map_or("–".into(), |r| sig_trim(r, DIGITS)),
-            scheme_cell(&h, "paper"),
-            scheme_cell(&h, "riemann"),
+            scheme_cell(h, "paper"),
+            scheme_cell(h, "riemann"),
             esc(h.bound.as_deref().unwrap_or("–"))
         ),
         None => "<td>–</td><td>–</td><td>–</td><td>–</td><td>–</td>".into(),
@@ -245,7 +244,7 @@ mod tests {
         SummaryRow { study: "s".into(), metric: metric.into(), params, value, unit: "%".into(), reference, bound: Some("< 1".into()), pass, ci95: None }
     }
 
-    fn study(rows: Vec<SummaryRow>, headline: Option<&str>) -> StudyOutput {
+    fn study(rows: Vec<SummaryRow>, headline: Option<Headline>) -> StudyOutput {
         StudyOutput {
             name: "s".into(),
             title: "S".into(),
@@ -255,7 +254,7 @@ mod tests {
             plots: vec![],
             rows,
             codes: vec![],
-            headline: headline.map(String::from),
+            headline,
         }
     }
 
@@ -291,8 +290,10 @@ mod tests {
 
     #[test]
     fn scoreboard_shows_the_paper_and_each_scheme() {
-        let r = |run: &str, scheme: &str, value: f64, pass: bool| row("err", format!("run {run}: scheme={scheme}, dx [m]=0.02"), value, Some(1.51), pass);
-        let st = study(vec![r("a", "paper", 1.32, false), r("b", "riemann", 0.36, true)], Some("err"));
+        use super::super::scoreboard::SchemeValue;
+        let v = |scheme: &str, value: f64, run: &str, pass: bool| SchemeValue { scheme: scheme.into(), value, run: run.into(), dx: 0.02, pass };
+        let h = Headline { metric: "err".into(), unit: "%".into(), reference: Some(1.51), bound: Some("< 1".into()), schemes: vec![v("paper", 1.32, "a", false), v("riemann", 0.36, "b", true)] };
+        let st = study(vec![], Some(h));
         assert_eq!(
             headline_cells(&st),
             "<td><code>err</code> [%]</td><td>1.51</td><td>1.32 ✗<br><span class=\"r\">a</span></td><td>0.36<br><span class=\"r\">b</span></td><td>&lt; 1</td>"

@@ -5,8 +5,7 @@
 //! `OUT/STUDY/runs/PROFILE/`. Every run's case is loaded and validated here, so a
 //! bad override fails before anything runs.
 
-pub use super::study::Coord;
-use super::study::{Axis, Study};
+use super::study::{Axis, Coord, Study};
 use super::study_check::axis_id;
 use super::Profile;
 use crate::case::{load_case, Case};

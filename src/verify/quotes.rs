@@ -15,6 +15,7 @@
 //! before the comment. The number holds when it is the row's value rounded to the
 //! digits printed: |printed − value| ≤ ½ unit of its last digit.
 
+use crate::verify::evaluate::run_prefix;
 use crate::verify::summary::SummaryRow;
 use std::path::Path;
 
@@ -56,8 +57,8 @@ pub fn quotes(text: &str) -> (Vec<Quote>, Vec<Stale>) {
                 break;
             };
             let body = line[start + MARKER.len()..start + len].trim();
-            match parse_quote(&line[..start], body) {
-                Ok((printed, report, study, metric, selector)) => found.push(Quote { line: k + 1, printed, report, study, metric, selector }),
+            match parse_quote(k + 1, &line[..start], body) {
+                Ok(q) => found.push(q),
                 Err(message) => bad.push(Stale { line: k + 1, message }),
             }
             offset = start + len + 3;
@@ -67,20 +68,16 @@ pub fn quotes(text: &str) -> (Vec<Quote>, Vec<Stale>) {
     (found, bad)
 }
 
-type Parsed = (String, String, String, String, String);
-
-fn parse_quote(before: &str, body: &str) -> Result<Parsed, String> {
+/// The quote on line `line` whose comment holds `body`, after the text `before`.
+fn parse_quote(line: usize, before: &str, body: &str) -> Result<Quote, String> {
     let printed = number_before(before).ok_or_else(|| format!("no number right before `{MARKER}{body} -->`"))?;
     let mut words = body.splitn(3, ' ');
     let (Some(study), Some(metric)) = (words.next(), words.next()) else {
         return Err(format!("`{body}`: expected `STUDY METRIC [RUN | at GROUP]`"));
     };
     let selector = words.next().unwrap_or("").trim().to_string();
-    let (report, study) = match study.split_once('/') {
-        Some((r, s)) => (r.to_string(), s.to_string()),
-        None => (String::new(), study.to_string()),
-    };
-    Ok((printed, report, study, metric.to_string(), selector))
+    let (report, study) = study.split_once('/').unwrap_or(("", study));
+    Ok(Quote { line, printed, report: report.into(), study: study.into(), metric: metric.into(), selector })
 }
 
 /// The number that ends `before` (after any closing `**` and spaces).
@@ -117,7 +114,7 @@ pub fn find<'a>(q: &Quote, rows: &'a [SummaryRow]) -> Result<&'a SummaryRow, Str
     } else if q.selector.starts_with("at ") {
         of_metric.into_iter().filter(|r| r.params.contains(&format!(" {};", q.selector)) || r.params.ends_with(&format!(" {}", q.selector))).collect()
     } else {
-        of_metric.into_iter().filter(|r| r.params.starts_with(&format!("run {}:", q.selector))).collect()
+        of_metric.into_iter().filter(|r| r.params.starts_with(&run_prefix(&q.selector))).collect()
     };
     match hits.as_slice() {
         [one] => Ok(one),

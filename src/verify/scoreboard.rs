@@ -1,9 +1,11 @@
 //! The front page's scoreboard cells of a study (the report issue: "the paper's
 //! figure, ours with each scheme, the bound, the verdict"): the study's headline
-//! metric at its finest Δx, one value per scheme, evaluated once from the summary
-//! rows and rendered by `index`.
+//! metric at its finest Δx, one value per scheme, evaluated once from the runs and
+//! their summary rows (`study_report`) and rendered by `index`.
 
-use crate::verify::summary::SummaryRow;
+use crate::verify::evaluate::run_params;
+use crate::verify::result::RunResult;
+use crate::verify::summary::{enum_name, SummaryRow};
 
 /// One scheme's value of the headline metric.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,45 +33,42 @@ pub struct Headline {
     pub schemes: Vec<SchemeValue>,
 }
 
-/// `key=value` of a row's parameter text (`run NAME: scheme=paper, dx [m]=0.02, …`).
-fn param<'a>(params: &'a str, key: &str) -> Option<&'a str> {
-    let (_, rest) = params.split_once(&format!(" {key}="))?;
-    Some(rest.split(',').next().unwrap_or(rest).trim())
+/// What the scoreboard needs of one run: the parameter text of its summary rows,
+/// its scheme and Δx (from the run's resolved parameters, not parsed from text).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunKey {
+    pub name: String,
+    /// `evaluate::run_params` of the run: the `params` of each of its rows.
+    pub params: String,
+    pub scheme: String,
+    /// Δx [m].
+    pub dx: f64,
 }
 
-fn run_name(params: &str) -> Option<&str> {
-    params.strip_prefix("run ")?.split(':').next()
-}
-
-/// The headline of `metric` from a study's summary rows, or None when no run row
-/// of it has a finite value.
-pub fn headline(metric: &str, rows: &[SummaryRow]) -> Option<Headline> {
-    let runs: Vec<(&SummaryRow, &str, &str, f64)> = rows
-        .iter()
-        .filter(|r| r.metric == metric && r.value.is_finite())
-        .filter_map(|r| {
-            let run = run_name(&r.params)?;
-            let scheme = param(&r.params, "scheme")?;
-            let dx = param(&r.params, "dx [m]")?.parse::<f64>().ok()?;
-            Some((r, run, scheme, dx))
-        })
-        .collect();
-    let first = runs.first()?;
-    let mut schemes: Vec<&str> = Vec::new();
-    for (_, _, s, _) in &runs {
-        if !schemes.contains(s) {
-            schemes.push(s);
-        }
+impl RunKey {
+    pub fn of(run: &RunResult) -> Self {
+        Self { name: run.run.clone(), params: run_params(run), scheme: enum_name(&run.summary.solver.scheme), dx: run.summary.solver.dx }
     }
-    let mut out = Headline { metric: metric.into(), unit: first.0.unit.clone(), reference: None, bound: first.0.bound.clone(), schemes: Vec::new() };
-    for scheme in schemes {
-        let of: Vec<_> = runs.iter().filter(|(_, _, s, _)| *s == scheme).collect();
-        let finest = of.iter().map(|(_, _, _, dx)| *dx).fold(f64::INFINITY, f64::min);
-        if let Some((r, run, _, dx)) = of.iter().find(|(_, _, _, dx)| *dx == finest) {
-            if out.reference.is_none() {
-                out.reference = r.reference;
-            }
-            out.schemes.push(SchemeValue { scheme: scheme.into(), value: r.value, run: (*run).into(), dx: *dx, pass: r.pass });
+}
+
+/// The headline of `metric` from a study's runs (in plan order) and summary
+/// rows, or None when no run has a finite value of it.
+pub fn headline(metric: &str, runs: &[RunKey], rows: &[SummaryRow]) -> Option<Headline> {
+    let valued: Vec<(&RunKey, &SummaryRow)> = runs
+        .iter()
+        .filter_map(|k| rows.iter().find(|r| r.metric == metric && r.params == k.params && r.value.is_finite()).map(|r| (k, r)))
+        .collect();
+    let (_, first) = valued.first()?;
+    let mut out = Headline { metric: metric.into(), unit: first.unit.clone(), reference: None, bound: first.bound.clone(), schemes: Vec::new() };
+    for (k, _) in &valued {
+        if out.schemes.iter().any(|v| v.scheme == k.scheme) {
+            continue;
+        }
+        let of_scheme = valued.iter().filter(|(o, _)| o.scheme == k.scheme);
+        let finest = of_scheme.clone().map(|(o, _)| o.dx).fold(f64::INFINITY, f64::min);
+        if let Some((run, r)) = of_scheme.clone().find(|(o, _)| o.dx == finest) {
+            out.reference = out.reference.or(r.reference);
+            out.schemes.push(SchemeValue { scheme: run.scheme.clone(), value: r.value, run: run.name.clone(), dx: run.dx, pass: r.pass });
         }
     }
     Some(out)
@@ -79,34 +78,30 @@ pub fn headline(metric: &str, rows: &[SummaryRow]) -> Option<Headline> {
 mod tests {
     use super::*;
 
-    fn row(run: &str, scheme: &str, dx: f64, value: f64, reference: Option<f64>) -> SummaryRow {
-        SummaryRow {
-            study: "s".into(),
-            metric: "err".into(),
-            params: format!("run {run}: scheme={scheme}, dx [m]={dx}, h/dx [-]=1.3"),
-            value,
-            unit: "%".into(),
-            reference,
-            bound: Some("< 1".into()),
-            pass: value < 1.0,
-            ci95: None,
-        }
+    fn run(name: &str, scheme: &str, dx: f64, value: f64, reference: Option<f64>) -> (RunKey, SummaryRow) {
+        let params = format!("run {name}: scheme={scheme}, dx [m]={dx}");
+        let key = RunKey { name: name.into(), params: params.clone(), scheme: scheme.into(), dx };
+        let row = SummaryRow { study: "s".into(), metric: "err".into(), params, value, unit: "%".into(), reference, bound: Some("< 1".into()), pass: value < 1.0, ci95: None };
+        (key, row)
     }
 
     #[test]
     fn finest_run_of_each_scheme_with_the_reference() {
-        let rows = vec![
-            row("dx_0.04__paper", "paper", 0.04, 2.0, Some(1.6)),
-            row("dx_0.02__paper", "paper", 0.02, 1.5, Some(1.51)),
-            row("dx_0.02__paper_b", "paper", 0.02, 9.0, Some(1.51)),
-            row("dx_0.02__riemann", "riemann", 0.02, 0.4, Some(1.51)),
-            row("dx_0.04__riemann", "riemann", 0.04, 0.5, Some(1.6)),
-        ];
-        let h = headline("err", &rows).unwrap();
+        let (keys, rows): (Vec<RunKey>, Vec<SummaryRow>) = [
+            run("dx_0.04__paper", "paper", 0.04, 2.0, Some(1.6)),
+            run("dx_0.02__paper", "paper", 0.02, 1.5, Some(1.51)),
+            run("dx_0.02__paper_b", "paper", 0.02, 9.0, Some(1.51)),
+            run("dx_0.02__riemann", "riemann", 0.02, 0.4, Some(1.51)),
+            run("dx_0.04__riemann", "riemann", 0.04, 0.5, Some(1.6)),
+            run("dx_0.01__riemann_nan", "riemann", 0.01, f64::NAN, Some(1.41)),
+        ]
+        .into_iter()
+        .unzip();
+        let h = headline("err", &keys, &rows).unwrap();
         assert_eq!(h.reference, Some(1.51));
         assert_eq!(h.schemes.len(), 2);
         assert_eq!((h.schemes[0].scheme.as_str(), h.schemes[0].value, h.schemes[0].run.as_str()), ("paper", 1.5, "dx_0.02__paper"));
-        assert_eq!((h.schemes[1].scheme.as_str(), h.schemes[1].value, h.schemes[1].pass), ("riemann", 0.4, true));
-        assert!(headline("other", &rows).is_none());
+        assert_eq!((h.schemes[1].scheme.as_str(), h.schemes[1].value, h.schemes[1].pass), ("riemann", 0.4, true), "a run without a value is passed over");
+        assert!(headline("other", &keys, &rows).is_none());
     }
 }

@@ -11,7 +11,7 @@
 //! is used and its own time is recorded. A time past the end of the run (a run
 //! that stopped early) yields no snapshot.
 
-pub use super::analysis::measured::Snapshot;
+use super::analysis::measured::Snapshot;
 use super::analysis::Measured;
 use super::study::{PlotKind, PlotSpec, StudyFile};
 use crate::case::Case;

@@ -8,6 +8,7 @@
 
 use super::evaluate::{check, close, convergence, curve_metrics, curve_norms_of, curve_points, point_value, ref_columns, summary_rows, unit_of, OrderFit, RefData};
 use super::result::RunResult;
+use super::scoreboard::{headline, Headline, RunKey};
 use super::study::Study;
 use super::study_check::known_metrics;
 use super::summary::{param_pairs, SummaryRow};
@@ -37,8 +38,8 @@ pub struct StudyOutput {
     pub rows: Vec<SummaryRow>,
     /// (code that ran the simulations, number of runs), in order of first use.
     pub codes: Vec<(String, usize)>,
-    /// The scoreboard's metric (`study.headline`, else the convergence metric).
-    pub headline: Option<String>,
+    /// The scoreboard's headline (`study.headline`, else the convergence metric).
+    pub headline: Option<Headline>,
 }
 
 fn status_word(r: &RunResult) -> &'static str {
@@ -604,6 +605,9 @@ pub fn write_study(study: &Study, profile: Profile, refs: &RefData, runs: &[RunR
     tables.extend(write_profiles(&c)?);
     tables.extend(write_timings(&c)?);
     let plots = super::study_plots::write_plots(&c)?;
+    let rows = summary_rows(study, profile, refs, runs, &orders);
+    let metric = study.spec.study.headline.as_deref().or(study.spec.convergence.as_ref().map(|c| c.metric.as_str()));
+    let keys: Vec<RunKey> = runs.iter().map(RunKey::of).collect();
     Ok(StudyOutput {
         name: study.name().into(),
         title: study.spec.study.title.clone(),
@@ -611,8 +615,8 @@ pub fn write_study(study: &Study, profile: Profile, refs: &RefData, runs: &[RunR
         method: study.spec.study.analysis.method().into(),
         tables,
         plots,
-        rows: summary_rows(study, profile, refs, runs, &orders),
+        headline: metric.and_then(|m| headline(m, &keys, &rows)),
+        rows,
         codes: codes(runs),
-        headline: study.spec.study.headline.clone().or_else(|| study.spec.convergence.as_ref().map(|c| c.metric.clone())),
     })
 }

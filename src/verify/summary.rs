@@ -13,7 +13,7 @@ pub struct SummaryRow {
     /// The parameters that produced the value (run, Δx, χ, ...), as text.
     pub params: String,
     /// NaN (written as `null`) where the metric could not be measured.
-    #[serde(deserialize_with = "nan_if_null")]
+    #[serde(deserialize_with = "crate::verify::analysis::measured::nan")]
     pub value: f64,
     pub unit: String,
     /// The reference value (paper, analytical, experiment), if any.
@@ -27,11 +27,6 @@ pub struct SummaryRow {
     /// through two points.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ci95: Option<[f64; 2]>,
-}
-
-/// `null` (how serde_json writes NaN) read back as NaN.
-fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// A serde enum's name as written in case files ("repulsive").

@@ -35,8 +35,6 @@ pub struct Snapshot {
     pub points: Vec<[f32; 3]>,
 }
 
-
-
 /// A further reference curve of a profile, drawn beside the first.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RefCurve {
@@ -88,7 +86,8 @@ pub struct ProfilePoint {
     pub group: String,
 }
 
-fn nan<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+/// A number written as `null` (non-finite) read back as NaN.
+pub fn nan<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
