@@ -5,6 +5,9 @@
 pub mod convergence;
 pub mod grid_convergence;
 pub mod gaussian;
+pub mod bubble_front;
+pub mod colour;
+pub mod colour_contour;
 pub mod curve;
 pub mod hydrostatic;
 pub mod wall_load;

@@ -4,7 +4,8 @@
 //! perimeter), per frame, with V_i = m_i/ρ_i. The perimeter is the SPH estimate
 //! P = Σ_i V_i |∇c_i| of ∫|∇c| dA, c = 1 on light particles, 0 on heavy ones,
 //! ∇c_i = Σ_j V_j (c_j − c_i) ∇_iW_ij over fluid neighbours (walls left out; the
-//! bubble stays away from them). The estimator's value on the initial lattice
+//! bubble stays away from them); a second estimate takes P as the length of
+//! the ½ contour of the smoothed colour (`metrics::colour_contour`). The estimators' values on the initial lattice
 //! circle (1 for an exact estimate) is reported beside it as its error. Frames
 //! carry no mass: the set-up's masses are used (frames are written in set-up order).
 
@@ -12,6 +13,7 @@ use super::{Measured, MetricInfo, Series};
 use crate::case::Case;
 use crate::error::{Result, SphError};
 use crate::kernel::{Wendland, SUPPORT};
+use crate::metrics::colour_contour;
 use crate::neighbours::NeighbourList;
 use crate::output::RunSummary;
 use crate::particles::{Particles, Phase};
@@ -27,6 +29,9 @@ pub const METRICS: &[MetricInfo] = &[
     MetricInfo { name: "circularity_min", unit: "-", about: "smallest circularity over the frames" },
     MetricInfo { name: "t_circularity_min", unit: "s", about: "time of that smallest circularity" },
     MetricInfo { name: "circularity_t0_raw", unit: "-", about: "the circularity estimator on the initial lattice circle (1 for an exact estimate)" },
+    MetricInfo { name: "circularity_contour_min", unit: "-", about: "smallest circularity over the frames with the perimeter of the colour's ½ contour" },
+    MetricInfo { name: "t_circularity_contour_min", unit: "s", about: "time of that smallest contour circularity" },
+    MetricInfo { name: "circularity_contour_t0", unit: "-", about: "the contour circularity on the initial lattice circle (1 for an exact estimate)" },
     MetricInfo { name: "bubble_volume_change", unit: "-", about: "bubble volume Σ m/ρ at the last frame over the first, minus 1" },
     MetricInfo { name: "mass_change_water", unit: "kg/m", about: "heavy-phase mass at the end minus at the start" },
     MetricInfo { name: "mass_change_air", unit: "kg/m", about: "light-phase mass at the end minus at the start" },
@@ -36,11 +41,12 @@ pub const SERIES: &[MetricInfo] = &[
     MetricInfo { name: "centroid_z", unit: "m", about: "the bubble's centroid height per frame" },
     MetricInfo { name: "rise_velocity", unit: "m/s", about: "the bubble's rise velocity per frame" },
     MetricInfo { name: "circularity", unit: "-", about: "the bubble's circularity per frame" },
+    MetricInfo { name: "circularity_contour", unit: "-", about: "the bubble's circularity per frame, perimeter of the colour's ½ contour" },
 ];
 
 pub const SCALES: &[MetricInfo] = &[];
 
-pub const METHOD: &str = "Bubble = the light-phase particles, V_i = m_i/ρ_i. Centroid z_c = Σ V_i z_i/Σ V_i and rise velocity Σ V_i v_z,i/Σ V_i per frame (Hysing et al. 2009, eqs. 5–6). Circularity = 2√(π A)/P with A = Σ V_i over the bubble and P = Σ_i V_i |∇c_i| over all fluid particles, ∇c_i = Σ_j V_j (c_j − c_i) ∇_iW_ij (c = 1 light, 0 heavy), and its value on the initial lattice circle (`circularity_t0_raw`: 1 for an exact estimate) as the estimator's error. Extrema over the frames, with their frame times (output interval: the run's). Reference: Hysing et al. (2009) Table IV finest level (`reference_data/`).";
+pub const METHOD: &str = "Bubble = the light-phase particles, V_i = m_i/ρ_i. Centroid z_c = Σ V_i z_i/Σ V_i and rise velocity Σ V_i v_z,i/Σ V_i per frame (Hysing et al. 2009, eqs. 5–6). Circularity = 2√(π A)/P with A = Σ V_i over the bubble and P = Σ_i V_i |∇c_i| over all fluid particles, ∇c_i = Σ_j V_j (c_j − c_i) ∇_iW_ij (c = 1 light, 0 heavy), and its value on the initial lattice circle (`circularity_t0_raw`: 1 for an exact estimate) as the estimator's error. A second estimate (`circularity_contour`) takes P as the length of the ½ level of the colour smoothed over 2.5 Δx (c̄ = Σ c_j W_j/Σ W_j), traced by marching squares on a Δx/2 grid (0.4 % long on a lattice circle, 0.03 % on a 2:1 lattice ellipse), with the same A. Extrema over the frames, with their frame times (output interval: the run's). Reference: Hysing et al. (2009) Table IV finest level (`reference_data/`).";
 
 /// Centroid height, rise velocity and bubble volume of one frame.
 fn moments(p: &Particles) -> (f64, f64, f64) {
@@ -95,7 +101,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let h = summary.solver.h;
     // frames carry no mass: the set-up's, in set-up order (the frames' order)
     let masses = crate::case::build(case, &file)?.particles.mass;
-    let (mut t, mut cz, mut w, mut circ) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut t, mut cz, mut w, mut circ, mut circ_contour) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let (mut vol0, mut vol_end, mut raw0) = (f64::NAN, f64::NAN, f64::NAN);
     for frame in super::frames(dir, case, summary) {
         let (tk, mut p) = frame?;
@@ -108,6 +114,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         }
         let (z, vz, vol) = moments(&p);
         let c = circularity(&p, h, vol);
+        circ_contour.push(2.0 * (PI * vol).sqrt() / colour_contour::perimeter(&p, summary.solver.dx));
         if t.is_empty() {
             (vol0, raw0) = (vol, c);
         }
@@ -122,6 +129,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     }
     let (w_max, t_w) = extremum(&t, &w, |a, b| a > b);
     let (c_min, t_c) = extremum(&t, &circ, |a, b| a < b);
+    let (cc_min, t_cc) = extremum(&t, &circ_contour, |a, b| a < b);
     let metrics: BTreeMap<String, f64> = [
         ("finished", if summary.status == "ok" { 1.0 } else { 0.0 }),
         ("centroid_z_end", *cz.last().unwrap_or(&f64::NAN)),
@@ -130,6 +138,9 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         ("circularity_min", c_min),
         ("t_circularity_min", t_c),
         ("circularity_t0_raw", raw0),
+        ("circularity_contour_min", cc_min),
+        ("t_circularity_contour_min", t_cc),
+        ("circularity_contour_t0", circ_contour[0]),
         ("bubble_volume_change", vol_end / vol0 - 1.0),
         ("mass_change_water", super::mass_change(summary, "water")),
         ("mass_change_air", super::mass_change(summary, "air")),
@@ -141,6 +152,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     series.columns.insert("centroid_z".into(), cz);
     series.columns.insert("rise_velocity".into(), w);
     series.columns.insert("circularity".into(), circ);
+    series.columns.insert("circularity_contour".into(), circ_contour);
     Ok(Measured { metrics, scales: BTreeMap::new(), series, profile: None, snapshots: Vec::new() })
 }
 

@@ -6,7 +6,9 @@
 //! C = c_0/√(t + t_0)·exp(−((x − x_0)² + (z − z_0 − Vt)²)/(4D(t + t_0))), and
 //! against the exact 2D decay t_0/(t + t_0) of the same Gaussian (same moving
 //! centre), with V the rise velocity (32) V = ½√(g r (ρ_l − ρ_g)/ρ_l); the peak
-//! and its height; the bubble's centroid rise velocity against (32); the total
+//! and its height; the bubble's centroid rise velocity against (32), with r and
+//! with the radius of curvature of the bubble's front (`metrics::bubble_front`)
+//! for the cap's radius the formula is written in; the total
 //! solute Σ C_i V_i over time; the field C at those times is drawn by the study's
 //! `snapshots` plot
 //! (Fig. 13).
@@ -16,6 +18,7 @@ use crate::case::schema::{FluidPhase, Shape};
 use crate::case::setup::initial_field;
 use crate::case::Case;
 use crate::error::{Result, SphError};
+use crate::metrics::bubble_front;
 use crate::metrics::gaussian::{errors, extrema, rise_velocity_32, solute_and_moment, DiffusingGaussian};
 use crate::output::RunSummary;
 use crate::particles::{Particles, Phase};
@@ -44,6 +47,12 @@ pub const METRICS: &[MetricInfo] = &[
     MetricInfo { name: "rise_velocity_mean", unit: "m/s", about: "rise of the air's centroid from t = 0 to the end, divided by the end time" },
     MetricInfo { name: "rise_velocity_32", unit: "m/s", about: "V = ½√(g r (ρ_l − ρ_g)/ρ_l), eq. (32)" },
     MetricInfo { name: "rise_ratio", unit: "-", about: "rise_velocity / rise_velocity_32" },
+    MetricInfo { name: "nose_radius", unit: "m", about: "radius of curvature R of the bubble's front at the last frame (circle fitted to the nose)" },
+    MetricInfo { name: "nose_radius_ratio", unit: "-", about: "R / r" },
+    MetricInfo { name: "nose_radius_t0_ratio", unit: "-", about: "the nose's R on the initial lattice circle over r (1 for an exact estimate)" },
+    MetricInfo { name: "nose_points", unit: "-", about: "front points the nose's circle was fitted through" },
+    MetricInfo { name: "rise_velocity_32_nose", unit: "m/s", about: "(32) with the measured R for r, ½√(g R (ρ_l − ρ_g)/ρ_l)" },
+    MetricInfo { name: "rise_ratio_nose", unit: "-", about: "rise_velocity / rise_velocity_32_nose" },
     MetricInfo { name: "solute_change", unit: "-", about: "largest |Σ C V − Σ C V(0)|/Σ C V(0) over the frames (walls carry no flux)" },
     MetricInfo { name: "new_max", unit: "kg/m^3", about: "largest C over the frames minus the initial largest, if positive" },
     MetricInfo { name: "new_min", unit: "kg/m^3", about: "initial smallest C minus the smallest over the frames, if positive" },
@@ -53,11 +62,12 @@ pub const SERIES: &[MetricInfo] = &[
     MetricInfo { name: "solute_change", unit: "-", about: "(Σ C V − Σ C V(0))/Σ C V(0) per frame" },
     MetricInfo { name: "centroid_z", unit: "m", about: "height of the air's centroid per frame" },
     MetricInfo { name: "peak", unit: "kg/m^3", about: "largest C anywhere per frame" },
+    MetricInfo { name: "nose_radius", unit: "m", about: "radius of curvature of the bubble's front per frame" },
 ];
 
 pub const SCALES: &[MetricInfo] = &[MetricInfo { name: "rise_velocity_32", unit: "m/s", about: "V of eq. (32)" }];
 
-pub const METHOD: &str = "Centreline: fluid particles within Δx of the vertical line x = x_0 through the bubble's starting centre. The analytical forms use the water's D, t_0 = 1 s, c_0 = A√t_0 and a centre rising at V of (32): (31) decays as 1/√(t+t_0) (the 1D rate, as printed), the exact 2D solution of pure diffusion as t_0/(t+t_0); both are shown. Errors are relative L2 (Σ (C − C_ref)²/Σ C_ref² over the centreline particles) and the largest |C − C_ref| over the initial peak, at the last frame. Rise velocity: the air particles' mean height, differenced over the last output interval (and over the whole run). Σ C V with V = m/ρ over every frame. Profiles and particle snapshots of C at the frames nearest t = 0, 0.2, 0.5 s.";
+pub const METHOD: &str = "Centreline: fluid particles within Δx of the vertical line x = x_0 through the bubble's starting centre. The analytical forms use the water's D, t_0 = 1 s, c_0 = A√t_0 and a centre rising at V of (32): (31) decays as 1/√(t+t_0) (the 1D rate, as printed), the exact 2D solution of pure diffusion as t_0/(t+t_0); both are shown. Errors are relative L2 (Σ (C − C_ref)²/Σ C_ref² over the centreline particles) and the largest |C − C_ref| over the initial peak, at the last frame. Rise velocity: the air particles' mean height, differenced over the last output interval (and over the whole run). Σ C V with V = m/ρ over every frame. Nose radius R: the front is the ½ level of the kernel-smoothed colour function (1 air, 0 water) on vertical lines every Δx/2, scanned down from above the highest air particle; a least-squares circle is fitted to the front within 0.8 of the bubble's half-width of its axis (its mean x; within 53° of the top of a circle), and its value on the initial lattice circle over r is the estimator's error, and (32) is evaluated with R for r (the cap-bubble form V = ½√(g R Δρ/ρ_l) is written in the radius of curvature of the front, which need not be the initial r). Profiles and particle snapshots of C at the frames nearest t = 0, 0.2, 0.5 s.";
 
 /// The bubble: the first air circle of the case (centre, radius [m]).
 fn bubble_of(case: &Case, file: &str) -> Result<(f64, f64, f64)> {
@@ -97,7 +107,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let d = case.phases.water.diffusivity;
     let g = DiffusingGaussian { amplitude: g0.amplitude, t0: g0.width2 / (4.0 * d), d, cx: g0.cx, cz: g0.cz, rise: v32 };
     let half = 0.5 * case.time.output_interval;
-    let (mut t, mut change, mut cz, mut peak) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut t, mut change, mut cz, mut peak, mut nose_r) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut s = Samples { points: Vec::new(), times: Vec::new() };
     let (mut s0, mut ext0, mut lo, mut hi) = (f64::NAN, (f64::NAN, f64::NAN), f64::INFINITY, f64::NEG_INFINITY);
     let mut last = None;
@@ -113,6 +123,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         change.push((sol - s0) / s0);
         cz.push(centroid_z(&p));
         peak.push(b);
+        nose_r.push(bubble_front::nose(&p, dx).map_or(f64::NAN, |n| n.circle.r));
         if PROFILE_TIMES.iter().any(|&pt| (tk - pt).abs() < half) {
             for i in centreline(&p, x0, dx) {
                 s.points.push(ProfilePoint { x: p.z[i], y: p.conc[i], y_ref: g.paper_31(tk, x0, p.z[i]), group: format!("t = {tk:.3} s") });
@@ -130,6 +141,9 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let n = cz.len();
     let rise = if n >= 2 { (cz[n - 1] - cz[n - 2]) / (t[n - 1] - t[n - 2]) } else { f64::NAN };
     let rise_mean = if n >= 2 { (cz[n - 1] - cz[0]) / (t[n - 1] - t[0]) } else { f64::NAN };
+    let nose = bubble_front::nose(&p, dx);
+    let radius = nose.map_or(f64::NAN, |n| n.circle.r);
+    let v32_nose = rise_velocity_32(summary.solver.gravity, radius, sp[0].rho0, sp[1].rho0);
     let metrics: BTreeMap<String, f64> = [
         ("finished", if summary.status == "ok" { 1.0 } else { 0.0 }),
         ("d_input", d),
@@ -147,6 +161,12 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         ("rise_velocity_mean", rise_mean),
         ("rise_velocity_32", v32),
         ("rise_ratio", rise / v32),
+        ("nose_radius", radius),
+        ("nose_radius_ratio", radius / r),
+        ("nose_radius_t0_ratio", nose_r.first().map_or(f64::NAN, |r0| r0 / r)),
+        ("nose_points", nose.map_or(0.0, |n| n.points as f64)),
+        ("rise_velocity_32_nose", v32_nose),
+        ("rise_ratio_nose", rise / v32_nose),
         ("solute_change", change.iter().fold(0.0f64, |a, c| a.max(c.abs()))),
         ("new_max", (hi - ext0.1).max(0.0)),
         ("new_min", (ext0.0 - lo).max(0.0)),
@@ -159,6 +179,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     series.columns.insert("solute_change".into(), change);
     series.columns.insert("centroid_z".into(), cz);
     series.columns.insert("peak".into(), peak);
+    series.columns.insert("nose_radius".into(), nose_r);
     let (za, zb) = (case.domain.z_min.max(0.0), case.domain.z_max);
     let curve = |f: &dyn Fn(f64) -> f64| (0..=REF_POINTS).map(|k| za + (zb - za) * k as f64 / REF_POINTS as f64).map(|z| [z, f(z)]).collect::<Vec<_>>();
     let mut more_refs = Vec::new();
