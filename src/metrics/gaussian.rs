@@ -41,17 +41,16 @@ pub fn rise_velocity_32(g: f64, r: f64, rho_l: f64, rho_g: f64) -> f64 {
     0.5 * (g * r * (rho_l - rho_g) / rho_l).sqrt()
 }
 
-/// Volume m_i/ρ_i [m²] of fluid particle i, with m_i = ρ_0,phase·Δx² (frames do
-/// not store masses).
-pub fn volume(p: &Particles, i: usize, rho0: [f64; 2], dx: f64) -> f64 {
-    rho0[p.phase[i].fluid_index()] * dx * dx / p.rho[i]
+/// Volume m_i/ρ_i [m²] of fluid particle i.
+pub fn volume(p: &Particles, i: usize) -> f64 {
+    p.mass[i] / p.rho[i]
 }
 
 /// Σ C_i V_i [kg/m] and the second moment Σ C V r² / Σ C V [m²] about (cx, cz).
-pub fn solute_and_moment(p: &Particles, rho0: [f64; 2], dx: f64, centre: (f64, f64)) -> (f64, f64) {
+pub fn solute_and_moment(p: &Particles, centre: (f64, f64)) -> (f64, f64) {
     let (mut s, mut m) = (0.0, 0.0);
     for i in 0..p.n_fluid {
-        let cv = p.conc[i] * volume(p, i, rho0, dx);
+        let cv = p.conc[i] * volume(p, i);
         s += cv;
         m += cv * ((p.x[i] - centre.0).powi(2) + (p.z[i] - centre.1).powi(2));
     }

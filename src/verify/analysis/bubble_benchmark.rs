@@ -99,16 +99,10 @@ fn extremum(t: &[f64], v: &[f64], better: impl Fn(f64, f64) -> bool) -> (f64, f6
 pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured> {
     let file = dir.join("run.json").display().to_string();
     let h = summary.solver.h;
-    // frames carry no mass: the set-up's, in set-up order (the frames' order)
-    let masses = crate::case::build(case, &file)?.particles.mass;
     let (mut t, mut cz, mut w, mut circ, mut circ_contour) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let (mut vol0, mut vol_end, mut raw0) = (f64::NAN, f64::NAN, f64::NAN);
-    for frame in super::frames(dir, case, summary) {
-        let (tk, mut p) = frame?;
-        if p.len() != masses.len() {
-            return Err(SphError::input(&file, "frames", format!("a frame has {} particles, the set-up {}", p.len(), masses.len())));
-        }
-        p.mass.copy_from_slice(&masses);
+    for frame in super::frames_with_masses(dir, case, summary)? {
+        let (tk, p) = frame?;
         if p.count(Phase::Air) == 0 {
             return Err(SphError::input(&file, "fluid", "the bubble benchmark needs light-phase (air) particles"));
         }

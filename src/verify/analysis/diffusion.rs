@@ -49,15 +49,13 @@ fn gaussian(case: &Case, file: &str) -> Result<DiffusingGaussian> {
 pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured> {
     let file = dir.join("run.json").display().to_string();
     let g = gaussian(case, &file)?;
-    let (dx, sp) = (summary.solver.dx, &summary.solver.phases);
-    let rho0 = [sp[0].rho0, sp[1].rho0];
     let (mut t, mut change, mut peak) = (Vec::new(), Vec::new(), Vec::new());
     let (mut s0, mut m0, mut ext0) = (f64::NAN, f64::NAN, (f64::NAN, f64::NAN));
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut last = None;
-    for frame in super::frames(dir, case, summary) {
+    for frame in super::frames_with_masses(dir, case, summary)? {
         let (tk, p) = frame?;
-        let (s, m2) = solute_and_moment(&p, rho0, dx, (g.cx, g.cz));
+        let (s, m2) = solute_and_moment(&p, (g.cx, g.cz));
         let (a, b) = extrema(&p);
         if t.is_empty() {
             (s0, m0, ext0) = (s, m2, (a, b));
@@ -71,7 +69,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     }
     let (te, p, m2) = last.ok_or_else(|| SphError::input(&file, "frames", "the run wrote no frame"))?;
     let exact = |i: usize| g.exact_2d(te, p.x[i], p.z[i]);
-    let (l2, emax) = errors((0..p.n_fluid).map(|i| (volume(&p, i, rho0, dx), p.conc[i], exact(i))));
+    let (l2, emax) = errors((0..p.n_fluid).map(|i| (volume(&p, i), p.conc[i], exact(i))));
     let d_eff = (m2 - m0) / (4.0 * te);
     let metrics: BTreeMap<String, f64> = [
         ("finished", if summary.status == "ok" { 1.0 } else { 0.0 }),
@@ -93,7 +91,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let mut series = Series { t, columns: BTreeMap::new() };
     series.columns.insert("solute_change".into(), change);
     series.columns.insert("peak".into(), peak);
-    let half_band = dx * (0.5 + case.numerics.lattice_jitter);
+    let half_band = summary.solver.dx * (0.5 + case.numerics.lattice_jitter);
     let mut points: Vec<ProfilePoint> = (0..p.n_fluid)
         .filter(|&i| (p.x[i] - g.cx).abs() <= half_band)
         .map(|i| ProfilePoint { x: p.z[i], y: p.conc[i], y_ref: exact(i), group: p.phase[i].name().to_string() })

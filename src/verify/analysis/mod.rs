@@ -30,6 +30,23 @@ pub fn frames<'a>(dir: &'a Path, case: &'a Case, summary: &'a RunSummary) -> imp
     })
 }
 
+/// Every frame as [`frames`] gives it, with the set-up's particle masses filled
+/// in (frames carry none; they are written in set-up order), so that volumes are
+/// m_i/ρ_i as the run had them (the Riemann scheme's masses follow the initial
+/// hydrostatic density, the paper's are ρ_0 per cell).
+pub fn frames_with_masses<'a>(dir: &'a Path, case: &'a Case, summary: &'a RunSummary) -> Result<impl Iterator<Item = Result<(f64, crate::particles::Particles)>> + 'a> {
+    let file = dir.join("run.json").display().to_string();
+    let masses = crate::case::build(case, &file)?.particles.mass;
+    Ok(frames(dir, case, summary).map(move |frame| {
+        let (t, mut p) = frame?;
+        if p.len() != masses.len() {
+            return Err(crate::error::SphError::input(&file, "frames", format!("a frame has {} particles, the set-up {}", p.len(), masses.len())));
+        }
+        p.mass.copy_from_slice(&masses);
+        Ok((t, p))
+    }))
+}
+
 /// Mass of one phase at the end minus at the start [kg/m] (NaN when not recorded).
 pub fn mass_change(summary: &RunSummary, phase: &str) -> f64 {
     summary.mass_end.get(phase).copied().unwrap_or(f64::NAN) - summary.mass_start.get(phase).copied().unwrap_or(f64::NAN)

@@ -67,7 +67,7 @@ pub const SERIES: &[MetricInfo] = &[
 
 pub const SCALES: &[MetricInfo] = &[MetricInfo { name: "rise_velocity_32", unit: "m/s", about: "V of eq. (32)" }];
 
-pub const METHOD: &str = "Centreline: fluid particles within Δx of the vertical line x = x_0 through the bubble's starting centre. The analytical forms use the water's D, t_0 = 1 s, c_0 = A√t_0 and a centre rising at V of (32): (31) decays as 1/√(t+t_0) (the 1D rate, as printed), the exact 2D solution of pure diffusion as t_0/(t+t_0); both are shown. Errors are relative L2 (Σ (C − C_ref)²/Σ C_ref² over the centreline particles) and the largest |C − C_ref| over the initial peak, at the last frame. Rise velocity: the air particles' mean height, differenced over the last output interval (and over the whole run). Σ C V with V = m/ρ over every frame. Nose radius R: the front is the ½ level of the kernel-smoothed colour function (1 air, 0 water) on vertical lines every Δx/2, scanned down from above the highest air particle; a least-squares circle is fitted to the front within 0.8 of the bubble's half-width of its axis (its mean x; within 53° of the top of a circle), and its value on the initial lattice circle over r is the estimator's error, and (32) is evaluated with R for r (the cap-bubble form V = ½√(g R Δρ/ρ_l) is written in the radius of curvature of the front, which need not be the initial r). Profiles and particle snapshots of C at the frames nearest t = 0, 0.2, 0.5 s.";
+pub const METHOD: &str = "Centreline: fluid particles within Δx of the vertical line x = x_0 through the bubble's starting centre. The analytical forms use the water's D, t_0 = 1 s, c_0 = A√t_0 and a centre rising at V of (32): (31) decays as 1/√(t+t_0) (the 1D rate, as printed), the exact 2D solution of pure diffusion as t_0/(t+t_0); both are shown. Errors are relative L2 (Σ (C − C_ref)²/Σ C_ref² over the centreline particles) and the largest |C − C_ref| over the initial peak, at the last frame. Rise velocity: the air particles' mean height, differenced over the last output interval (and over the whole run). Σ C V with V = m/ρ (the set-up's masses) over every frame. Nose radius R: the front is the ½ level of the kernel-smoothed colour function (1 air, 0 water) on vertical lines every Δx/2, scanned down from above the highest air particle; a least-squares circle is fitted to the front within 0.8 of the bubble's half-width of its axis (its mean x; within 53° of the top of a circle), and its value on the initial lattice circle over r is the estimator's error, and (32) is evaluated with R for r (the cap-bubble form V = ½√(g R Δρ/ρ_l) is written in the radius of curvature of the front, which need not be the initial r). Profiles and particle snapshots of C at the frames nearest t = 0, 0.2, 0.5 s.";
 
 /// The bubble: the first air circle of the case (centre, radius [m]).
 fn bubble_of(case: &Case, file: &str) -> Result<(f64, f64, f64)> {
@@ -102,7 +102,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let (x0, z0, r) = bubble_of(case, &file)?;
     let g0 = initial_field(case).ok_or_else(|| SphError::input(&file, "concentration.initial", "the rising-bubble analysis needs an initial Gaussian"))?;
     let sp = &summary.solver.phases;
-    let (dx, rho0) = (summary.solver.dx, [sp[0].rho0, sp[1].rho0]);
+    let dx = summary.solver.dx;
     let v32 = rise_velocity_32(summary.solver.gravity, r, sp[0].rho0, sp[1].rho0);
     let d = case.phases.water.diffusivity;
     let g = DiffusingGaussian { amplitude: g0.amplitude, t0: g0.width2 / (4.0 * d), d, cx: g0.cx, cz: g0.cz, rise: v32 };
@@ -111,9 +111,9 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let mut s = Samples { points: Vec::new(), times: Vec::new() };
     let (mut s0, mut ext0, mut lo, mut hi) = (f64::NAN, (f64::NAN, f64::NAN), f64::INFINITY, f64::NEG_INFINITY);
     let mut last = None;
-    for frame in super::frames(dir, case, summary) {
+    for frame in super::frames_with_masses(dir, case, summary)? {
         let (tk, p) = frame?;
-        let (sol, _) = solute_and_moment(&p, rho0, dx, (x0, z0));
+        let (sol, _) = solute_and_moment(&p, (x0, z0));
         let (a, b) = extrema(&p);
         if t.is_empty() {
             (s0, ext0) = (sol, (a, b));
