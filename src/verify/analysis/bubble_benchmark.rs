@@ -5,8 +5,9 @@
 //! P = Σ_i V_i |∇c_i| of ∫|∇c| dA, c = 1 on light particles, 0 on heavy ones,
 //! ∇c_i = Σ_j V_j (c_j − c_i) ∇_iW_ij over fluid neighbours (walls left out; the
 //! bubble stays away from them); a second estimate takes P as the length of
-//! the ½ contour of the smoothed colour (`metrics::colour_contour`). The estimators' values on the initial lattice
-//! circle (1 for an exact estimate) is reported beside it as its error. Frames
+//! the ½ contour of the smoothed colour (`metrics::colour_contour`). Each
+//! estimator's value on the initial lattice circle (1 for an exact estimate) is
+//! reported beside it as its error. Frames
 //! carry no mass: the set-up's masses are used (frames are written in set-up order).
 
 use super::{Measured, MetricInfo, Series};
