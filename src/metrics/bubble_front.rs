@@ -14,7 +14,7 @@ use super::colour::{ColourField, SMOOTHING_PER_DX};
 /// The nose: front points within this fraction of the bubble's half-width of
 /// its axis (0.8: within 53° of the top of a circle). Over a narrower span the
 /// front's sag is too small against the particles' staircase below d/Δx ≈ 20
-/// (on lattice circles at 0.5: R 20 % low at d/Δx = 10 and 20; at 0.8: within
+/// (on lattice circles at 0.5: R 8–14 % low at d/Δx = 10 and 20; at 0.8: within
 /// 3 %).
 pub const NOSE_FRACTION: f64 = 0.8;
 /// Front stations per Δx.
