@@ -132,6 +132,7 @@ pub fn nose(p: &Particles, dx: f64) -> Option<Nose> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::metrics::colour::test_lattice;
 
     #[test]
     fn a_circle_through_exact_points_is_recovered() {
@@ -154,15 +155,7 @@ mod tests {
     fn the_nose_of_a_lattice_disc_has_the_disc_radius() {
         let (dx, rad) = (0.02, 0.3);
         for half in [false, true] {
-            let mut p = Particles::default();
-            for i in 0..100 {
-                for k in 0..100 {
-                    let (x, z) = ((i as f64 + 0.5) * dx, (k as f64 + 0.5) * dx);
-                    let (rx, rz) = (x - 1.0, z - 1.0);
-                    let inside = rx.hypot(rz) < rad && (!half || rz >= 0.0);
-                    p.push_fluid(x, z, 1.0, 1.0, if inside { Phase::Air } else { Phase::Water });
-                }
-            }
+            let p = test_lattice(dx, 100, |x, z| (x - 1.0).hypot(z - 1.0) < rad && (!half || z - 1.0 >= 0.0));
             let n = nose(&p, dx).unwrap();
             assert!(n.points >= MIN_NOSE_POINTS, "{n:?}");
             assert!((n.circle.r - rad).abs() < 0.25 * dx, "half disc {half}: {n:?}");
@@ -177,14 +170,7 @@ mod tests {
     #[test]
     fn the_nose_of_a_flat_ellipse_is_blunter_than_its_width() {
         let (dx, a, b) = (0.01, 0.4, 0.2);
-        let mut p = Particles::default();
-        for i in 0..200 {
-            for k in 0..200 {
-                let (x, z) = ((i as f64 + 0.5) * dx, (k as f64 + 0.5) * dx);
-                let inside = ((x - 1.0) / a).powi(2) + ((z - 1.0) / b).powi(2) < 1.0;
-                p.push_fluid(x, z, 1.0, 1.0, if inside { Phase::Air } else { Phase::Water });
-            }
-        }
+        let p = test_lattice(dx, 200, |x, z| ((x - 1.0) / a).powi(2) + ((z - 1.0) / b).powi(2) < 1.0);
         let n = nose(&p, dx).unwrap();
         // curvature radius at x = a cos t: (a² sin²t + b² cos²t)^{3/2}/(ab)
         let at_half = (a * a * 0.75 + b * b * 0.25).powf(1.5) / (a * b);

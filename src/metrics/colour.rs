@@ -53,6 +53,20 @@ impl<'a> ColourField<'a> {
     }
 }
 
+/// For the interface analyses' tests: an n × n square lattice of spacing Δx
+/// from the origin (unit density and mass), light where `light(x, z)` holds.
+#[cfg(test)]
+pub(crate) fn test_lattice(dx: f64, n: usize, light: impl Fn(f64, f64) -> bool) -> Particles {
+    let mut p = Particles::default();
+    for i in 0..n {
+        for k in 0..n {
+            let (x, z) = ((i as f64 + 0.5) * dx, (k as f64 + 0.5) * dx);
+            p.push_fluid(x, z, 1.0, 1.0, if light(x, z) { Phase::Air } else { Phase::Water });
+        }
+    }
+    p
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -60,13 +74,7 @@ mod tests {
     #[test]
     fn the_colour_is_one_in_the_light_phase_zero_in_the_heavy_and_half_between() {
         let dx = 0.1;
-        let mut p = Particles::default();
-        for i in 0..20 {
-            for k in 0..20 {
-                let x = (i as f64 + 0.5) * dx;
-                p.push_fluid(x, (k as f64 + 0.5) * dx, 1.0, 1.0, if x < 1.0 { Phase::Air } else { Phase::Water });
-            }
-        }
+        let p = test_lattice(dx, 20, |x, _| x < 1.0);
         let c = ColourField::new(&p, 1.3 * dx);
         assert_eq!(c.at(0.5, 1.0), 1.0);
         assert_eq!(c.at(1.5, 1.0), 0.0);

@@ -79,16 +79,7 @@ mod tests {
     use super::*;
     use std::f64::consts::PI;
 
-    fn lattice(dx: f64, n: usize, light: impl Fn(f64, f64) -> bool) -> Particles {
-        let mut p = Particles::default();
-        for i in 0..n {
-            for k in 0..n {
-                let (x, z) = ((i as f64 + 0.5) * dx, (k as f64 + 0.5) * dx);
-                p.push_fluid(x, z, 1.0, 1.0, if light(x, z) { Phase::Air } else { Phase::Water });
-            }
-        }
-        p
-    }
+    use crate::metrics::colour::test_lattice as lattice;
 
     /// A lattice disc of radius 0.3 m at Δx = R/15: the contour's length is the
     /// circle's 2πR within 0.5 %.

@@ -123,16 +123,17 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         change.push((sol - s0) / s0);
         cz.push(centroid_z(&p));
         peak.push(b);
-        nose_r.push(bubble_front::nose(&p, dx).map_or(f64::NAN, |n| n.circle.r));
+        let nose = bubble_front::nose(&p, dx);
+        nose_r.push(nose.map_or(f64::NAN, |n| n.circle.r));
         if PROFILE_TIMES.iter().any(|&pt| (tk - pt).abs() < half) {
             for i in centreline(&p, x0, dx) {
                 s.points.push(ProfilePoint { x: p.z[i], y: p.conc[i], y_ref: g.paper_31(tk, x0, p.z[i]), group: format!("t = {tk:.3} s") });
             }
             s.times.push(tk);
         }
-        last = Some((tk, p));
+        last = Some((tk, p, nose));
     }
-    let (te, p) = last.ok_or_else(|| SphError::input(&file, "frames", "the run wrote no frame"))?;
+    let (te, p, nose) = last.ok_or_else(|| SphError::input(&file, "frames", "the run wrote no frame"))?;
     let line = centreline(&p, x0, dx);
     let sample = |f: &dyn Fn(usize) -> f64| errors(line.iter().map(|&i| (1.0, p.conc[i], f(i))));
     let (l2_31, max_31) = sample(&|i| g.paper_31(te, p.x[i], p.z[i]));
@@ -141,7 +142,6 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let n = cz.len();
     let rise = if n >= 2 { (cz[n - 1] - cz[n - 2]) / (t[n - 1] - t[n - 2]) } else { f64::NAN };
     let rise_mean = if n >= 2 { (cz[n - 1] - cz[0]) / (t[n - 1] - t[0]) } else { f64::NAN };
-    let nose = bubble_front::nose(&p, dx);
     let radius = nose.map_or(f64::NAN, |n| n.circle.r);
     let v32_nose = rise_velocity_32(summary.solver.gravity, radius, sp[0].rho0, sp[1].rho0);
     let metrics: BTreeMap<String, f64> = [
