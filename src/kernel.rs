@@ -65,14 +65,11 @@ impl GradFactor {
         Self { h, prefactor: -35.0 / (4.0 * PI * h2 * h2) }
     }
 
-    /// F(r) [1/m⁴].
+    /// F(r) [1/m⁴]; zero (−0.0) for q ≥ 2, without a branch.
     #[inline(always)]
     pub fn at(&self, r: f64) -> f64 {
         let q = r / self.h;
-        if q >= SUPPORT {
-            return 0.0;
-        }
-        let a = 1.0 - 0.5 * q;
+        let a = (1.0 - 0.5 * q).max(0.0);
         self.prefactor * a * a * a
     }
 }

@@ -167,15 +167,14 @@ impl Pass<'_> {
             let own = fields.own(i, phases);
             let mut s = Sums::default();
             for &j in nl.fluid(i) {
-                let Some(pair) = fields.pair(&own, j as usize, &scheme.grad, scheme.r_max2) else {
-                    continue;
-                };
+                let pair = fields.pair(&own, j as usize, &scheme.grad, scheme.r_max2);
                 // momentum (6): −m_j B_ij ∇_iW_ij, B_ij from the scheme's core
                 let bracket = core.bracket(&own, &pair, fields, &mut s);
                 scheme.terms.add(&own, &pair, fields, &mut s);
                 s.ax -= pair.m * bracket * pair.gx;
                 s.az -= pair.m * bracket * pair.gz;
-                s.visc_speed = s.visc_speed.max(scheme.params.h * pair.v_dot_r.abs() / (pair.r2 + scheme.eta2));
+                let speed = scheme.params.h * pair.v_dot_r.abs() / (pair.r2 + scheme.eta2);
+                s.visc_speed = s.visc_speed.max(if pair.inside { speed } else { 0.0 });
             }
             walls.add(&own, nl.walls(i), fields, &mut s);
             *rate = finish(scheme, fields, &own, s);

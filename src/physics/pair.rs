@@ -36,25 +36,26 @@ impl Fields<'_> {
         Own { i, x: p.x[i], z: p.z[i], vx: p.vx[i], vz: p.vz[i], rho: p.rho[i], p: p.p[i], m: p.mass[i], c, phase }
     }
 
-    /// Neighbour j of `i` if it lies within the support (|r_ij|² < `r_max2` and
-    /// F ≠ 0), with F from `grad` (the values `neighbours::PairKernel` holds).
+    /// Neighbour j of `i`, with F from `grad` (the values `neighbours::PairKernel`
+    /// holds). Outside the support (|r_ij|² ≥ `r_max2` or F = 0: the Verlet
+    /// skin's entries) F is set to 0 and [`Pair::inside`] is false, instead of a
+    /// branch per pair that the processor mispredicts (a skin entry falls at a
+    /// random place in a list): every term is proportional to F or W, so such a
+    /// pair adds exact zeros, and the terms not so (the CFL's viscous speed,
+    /// XSPH's W) select on `inside`.
     #[inline(always)]
-    pub fn pair(&self, i: &Own, j: usize, grad: &GradFactor, r_max2: f64) -> Option<Pair> {
+    pub fn pair(&self, i: &Own, j: usize, grad: &GradFactor, r_max2: f64) -> Pair {
         let p = self.p;
         let rx = i.x - p.x[j];
         let rz = i.z - p.z[j];
         let r2 = rx * rx + rz * rz;
-        if r2 >= r_max2 {
-            return None; // skin (|r_ij| ≥ 2h)
-        }
         let f = grad.at(r2.sqrt());
-        if f == 0.0 {
-            return None;
-        }
+        let inside = r2 < r_max2 && f != 0.0;
+        let f = if inside { f } else { 0.0 };
         let (gx, gz) = (f * rx, f * rz);
         let (vx, vz) = (i.vx - p.vx[j], i.vz - p.vz[j]);
         let phase = p.phase[j].fluid_index();
-        Some(Pair {
+        Pair {
             j,
             rx,
             rz,
@@ -71,7 +72,8 @@ impl Fields<'_> {
             m: p.mass[j],
             phase,
             same: phase == i.phase,
-        })
+            inside,
+        }
     }
 
     /// c_j [m/s] of fluid particle j at density `rho` [kg/m³], phase constants `k`.
@@ -133,6 +135,8 @@ pub struct Pair {
     /// Fluid phase index of j, and whether it is i's.
     pub phase: usize,
     pub same: bool,
+    /// Whether j lies within the support; F = 0 when not.
+    pub inside: bool,
 }
 
 /// What a fluid particle's terms add up before its rates are formed.

@@ -38,10 +38,10 @@ pub fn cleary_viscosity(form: ViscosityForm, pair: &ViscousPair, h: f64, eta2: f
 /// Monaghan artificial viscosity Π_ij (zero for separating pairs or α = 0).
 #[inline(always)]
 pub fn artificial_viscosity(alpha: f64, c_mean: f64, rho_mean: f64, pair: &ViscousPair, h: f64, eta2: f64) -> f64 {
-    if alpha == 0.0 || pair.v_dot_r >= 0.0 {
-        return 0.0;
-    }
-    let mu = h * pair.v_dot_r / (pair.r2 + eta2);
+    // without a branch on the sign of v_ij·r_ij (a coin toss per pair, which the
+    // processor mispredicts): a separating pair's min(v_ij·r_ij, 0) = 0 gives
+    // Π_ij = ±0, which adds nothing
+    let mu = h * pair.v_dot_r.min(0.0) / (pair.r2 + eta2);
     -alpha * c_mean * mu / rho_mean
 }
 
