@@ -1,28 +1,20 @@
-//! Provenance of a report: the code's git commit (`git rev-parse HEAD`, "unknown"
-//! without git; "+ uncommitted changes" when the working tree differs) and the
-//! UTC date (from `SOURCE_DATE_EPOCH` when set, for reproducible reports).
+//! Provenance of a report: the git commit the binary was built from (`build.rs`;
+//! "unknown" without git; "+ uncommitted changes" when its sources differed) and
+//! the UTC date (from `SOURCE_DATE_EPOCH` when set, for reproducible reports).
 
-use std::process::Command;
 use std::time::{SystemTime, UNIX_EPOCH};
 
 /// Seconds per day.
 const DAY_S: i64 = 86_400;
 
-/// The commit of the working tree, as text.
+/// The commit this binary was built from, as text (`build.rs`): the full hash,
+/// with " + uncommitted changes" when its sources differed from that commit, or
+/// "unknown" when it was built without git. A run records the code that ran, not
+/// the state of whatever directory it ran in.
 pub fn git_commit() -> String {
-    let run = |args: &[&str]| {
-        Command::new("git")
-            .args(args)
-            .output()
-            .ok()
-            .filter(|o| o.status.success())
-            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-    };
-    match run(&["rev-parse", "HEAD"]) {
-        Some(c) if !c.is_empty() => match run(&["status", "--porcelain", "--untracked-files=no"]) {
-            Some(s) if !s.is_empty() => format!("{c} + uncommitted changes"),
-            _ => c,
-        },
+    match (option_env!("SPH_GIT_COMMIT"), option_env!("SPH_GIT_DIRTY")) {
+        (Some(c), Some("1")) => format!("{c} + uncommitted changes"),
+        (Some(c), _) => c.to_string(),
         _ => "unknown".into(),
     }
 }
@@ -66,5 +58,9 @@ mod tests {
         assert_eq!(utc_text(1_700_000_000), "2023-11-14 22:13 UTC");
         assert_eq!(civil_from_days(-1), (1969, 12, 31));
         assert!(!git_commit().is_empty());
+        if let Some(short) = option_env!("SPH_GIT_HASH") {
+            // the full hash of the same build, with or without the dirty mark
+            assert!(git_commit().starts_with(short), "{} / {short}", git_commit());
+        }
     }
 }
