@@ -36,9 +36,11 @@ pub struct NeighbourState {
 }
 
 /// Fluid particles per task of the parallel build (each task fills its own
-/// buffer, concatenated in particle order, so the lists do not depend on the
-/// thread count).
-pub const BUILD_CHUNK: usize = 2048;
+/// buffer, concatenated in particle order, so the lists depend neither on the
+/// thread count nor on this size). Small enough that a case of a few thousand
+/// particles gives every thread a share (at 2048 the 2211-particle dam break
+/// built its lists in two tasks of 2048 and 163 particles).
+pub const BUILD_CHUNK: usize = 256;
 
 /// Per-fluid-particle neighbour lists, stored contiguously (compressed rows):
 /// the list of fluid particle i is `items[start[i]..start[i+1]]`, its fluid part
