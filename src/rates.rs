@@ -174,7 +174,7 @@ impl Pass<'_> {
                 s.ax -= pair.m * bracket * pair.gx;
                 s.az -= pair.m * bracket * pair.gz;
                 let speed = scheme.params.h * pair.v_dot_r.abs() / (pair.r2 + scheme.eta2);
-                s.visc_speed = s.visc_speed.max(if pair.inside { speed } else { 0.0 });
+                s.visc_speed = s.visc_speed.max(if pair.inside() { speed } else { 0.0 });
             }
             walls.add(&own, nl.walls(i), fields, &mut s);
             *rate = finish(scheme, fields, &own, s);

@@ -38,11 +38,11 @@ impl Fields<'_> {
 
     /// Neighbour j of `i`, with F from `grad` (the values `neighbours::PairKernel`
     /// holds). Outside the support (|r_ij|² ≥ `r_max2` or F = 0: the Verlet
-    /// skin's entries) F is set to 0 and [`Pair::inside`] is false, instead of a
+    /// skin's entries) F is set to 0, so [`Pair::inside`] is false, instead of a
     /// branch per pair that the processor mispredicts (a skin entry falls at a
     /// random place in a list): every term is proportional to F or W, so such a
     /// pair adds exact zeros, and the terms not so (the CFL's viscous speed,
-    /// XSPH's W) select on `inside`.
+    /// XSPH's W) select on `inside()`.
     #[inline(always)]
     pub fn pair(&self, i: &Own, j: usize, grad: &GradFactor, r_max2: f64) -> Pair {
         let p = self.p;
@@ -50,8 +50,7 @@ impl Fields<'_> {
         let rz = i.z - p.z[j];
         let r2 = rx * rx + rz * rz;
         let f = grad.at(r2.sqrt());
-        let inside = r2 < r_max2 && f != 0.0;
-        let f = if inside { f } else { 0.0 };
+        let f = if r2 < r_max2 { f } else { 0.0 };
         let (gx, gz) = (f * rx, f * rz);
         let (vx, vz) = (i.vx - p.vx[j], i.vz - p.vz[j]);
         let phase = p.phase[j].fluid_index();
@@ -72,7 +71,6 @@ impl Fields<'_> {
             m: p.mass[j],
             phase,
             same: phase == i.phase,
-            inside,
         }
     }
 
@@ -135,8 +133,14 @@ pub struct Pair {
     /// Fluid phase index of j, and whether it is i's.
     pub phase: usize,
     pub same: bool,
-    /// Whether j lies within the support; F = 0 when not.
-    pub inside: bool,
+}
+
+impl Pair {
+    /// Whether j lies within the support ([`Fields::pair`] sets F = 0 when not).
+    #[inline(always)]
+    pub fn inside(&self) -> bool {
+        self.f != 0.0
+    }
 }
 
 /// What a fluid particle's terms add up before its rates are formed.

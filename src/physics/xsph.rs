@@ -29,7 +29,7 @@ impl PairTerm for Xsph {
     fn add(&self, i: &Own, j: &Pair, _: &Fields, s: &mut Sums) {
         if j.same {
             let w = Wendland::w(j.r2.sqrt(), self.h) * j.m / (0.5 * (i.rho + j.rho));
-            let w = if j.inside { w } else { 0.0 };
+            let w = if j.inside() { w } else { 0.0 };
             s.xsph_vx -= w * j.vx;
             s.xsph_vz -= w * j.vz;
         }
