@@ -141,7 +141,8 @@ pub enum Lattice {
     /// are those inside the block: on a block a whole number of Δx wide and high it
     /// has one column and one row fewer (as SPHysics2D's generator places them).
     Staggered,
-    /// A triangular ("hexagonal") lattice fitted to each rectangular block: rows
+    /// A triangular ("hexagonal") lattice fitted to each block (a circle: to its
+    /// bounding square; a `replace` block takes over the sites inside it): rows
     /// about Δx·(√3/2)^½ apart, every other row shifted by half a spacing, the
     /// counts rounded so that the rows and columns fill the block exactly, each
     /// particle carrying its cell (mass ρ·Δx_h·Δz_h). The packing SPH keeps at rest
@@ -253,11 +254,20 @@ pub struct SolverParams {
     pub delta: f64,
     /// XSPH coefficient ε [-]. Default 0 (off).
     pub xsph: f64,
+    /// Artificial stress ε [-] (Monaghan 2000). Default 0 (off); absent in a
+    /// run.json written before it existed.
+    #[serde(default)]
+    pub artificial_stress: f64,
     /// Continuity formulation. Default `Volume` (the printed `Mass` is an option).
     pub continuity: ContinuityForm,
     /// Pair terms. Default `Paper`; absent in a run.json written before it existed.
     #[serde(default, skip_serializing_if = "SchemeKind::is_paper")]
     pub scheme: SchemeKind,
+    /// κ_d [-] multiplying the Riemann scheme's pressure-difference term in u*
+    /// (its density diffusion, `physics::riemann`). Default 1 (Zhang et al.
+    /// 2017); absent (1) in a run.json written before it existed.
+    #[serde(default = "unit_scale")]
+    pub riemann_diffusion: f64,
     /// Wall model. Default repulsive.
     pub wall_model: WallModel,
     /// Wall force parameters.

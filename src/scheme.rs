@@ -5,7 +5,8 @@
 //! - a pair core ([`Core`]): the density rate and momentum bracket of each fluid
 //!   pair — the paper's continuity (5) and momentum (6)–(8)
 //!   (`physics::paper_pair`), or the two-phase Riemann pair (`physics::riemann`);
-//! - its optional pair terms ([`PairTerms`]): δ-SPH, the solute flux (23), XSPH;
+//! - its optional pair terms ([`PairTerms`]): δ-SPH, the solute flux (23), XSPH,
+//!   Monaghan's artificial stress;
 //! - a wall model ([`Walls`]): repulsive, Adami dummy layers, or their mirrored
 //!   Riemann form (the wall term wraps the fluid's pair function);
 //! - body terms: the CSF force (20), the solute's compression term, gravity.
@@ -14,6 +15,7 @@
 //! entry in [`PairTerms`] and [`Scheme::resolve`].
 
 use crate::kernel::{GradFactor, SUPPORT};
+use crate::physics::artificial_stress::ArtificialStress;
 use crate::params::{SchemeKind, SolverParams, WallModel};
 use crate::physics::concentration::{compression, SoluteFlux};
 use crate::physics::density_diffusion::DeltaSph;
@@ -34,7 +36,7 @@ pub enum Core {
 }
 
 /// The optional pair terms, in the order the pass adds them (each `None` when off).
-pub type PairTerms = (Option<DeltaSph>, Option<SoluteFlux>, Option<Xsph>);
+pub type PairTerms = (Option<DeltaSph>, Option<SoluteFlux>, Option<Xsph>, Option<ArtificialStress>);
 
 /// The wall model of a scheme (the Adami forms take this evaluation's dummy
 /// states and the solver parameters when the pass runs).
@@ -80,7 +82,7 @@ impl Scheme {
         };
         Self {
             core,
-            terms: (DeltaSph::from_params(params), SoluteFlux::from_params(params), Xsph::from_params(params)),
+            terms: (DeltaSph::from_params(params), SoluteFlux::from_params(params), Xsph::from_params(params), ArtificialStress::from_params(params)),
             walls,
             csf: Csf::from_params(params),
             eta2: params.eta2(),
@@ -127,7 +129,7 @@ mod tests {
         let mut p = params();
         let paper = Scheme::resolve(&p);
         assert!(matches!(paper.core, Core::Paper(_)) && matches!(paper.walls, Walls::Adami));
-        assert!(paper.terms.0.is_none() && paper.terms.1.is_none() && paper.terms.2.is_none() && paper.csf.is_none());
+        assert!(paper.terms.0.is_none() && paper.terms.1.is_none() && paper.terms.2.is_none() && paper.terms.3.is_none() && paper.csf.is_none());
         assert_eq!(paper.describe().len(), 3, "{:?}", paper.describe());
         p.delta = 0.1;
         p.xsph = 0.5;

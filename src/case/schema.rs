@@ -57,6 +57,14 @@ fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }
 
+fn d_unit() -> f64 {
+    1.0
+}
+
+fn is_unit(v: &f64) -> bool {
+    *v == 1.0
+}
+
 fn is_false(v: &bool) -> bool {
     !*v
 }
@@ -282,6 +290,11 @@ pub struct Numerics {
     /// XSPH ε [-]. Default 0 (off).
     #[serde(default)]
     pub xsph: f64,
+    /// Monaghan's (2000) artificial stress ε [-] against the tensile instability
+    /// at negative pressure (`physics::artificial_stress`; 0.2 is his value).
+    /// Default 0 (off).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub artificial_stress: f64,
     /// "volume" (default, consistent across phases) or "mass" (as printed).
     #[serde(default = "d_continuity")]
     pub continuity: crate::params::ContinuityForm,
@@ -290,6 +303,12 @@ pub struct Numerics {
     /// Rezavand et al. 2020, `physics::riemann`; needs χ = 0 and the volume form).
     #[serde(default, skip_serializing_if = "crate::params::SchemeKind::is_paper")]
     pub scheme: crate::params::SchemeKind,
+    /// κ_d [-] multiplying the pressure difference (p_i − p_j less its hydrostatic
+    /// part) in the Riemann scheme's interface velocity u*, the scheme's density
+    /// diffusion (`physics::riemann`). Default 1 (Zhang et al. 2017); 0 turns it
+    /// off. Read only with `scheme = "riemann"`.
+    #[serde(default = "d_unit", skip_serializing_if = "is_unit")]
+    pub riemann_diffusion: f64,
     /// "repulsive" (default: Monaghan & Kos / Rogers et al. force from one line of
     /// boundary particles) or "adami" (Adami et al. 2012 generalised wall: layers
     /// of dummy particles behind each wall line, pressure extrapolated per phase).
@@ -316,8 +335,8 @@ pub struct Numerics {
     /// "square" (default: one cell-centred lattice of spacing Δx, mass ρ_0Δx²),
     /// "staggered" (SPHysics2D's: a second lattice shifted by (Δx/2, Δx/2), every
     /// particle of mass ½ρ_0Δx²; repulsive walls only) or "hexagonal" (a
-    /// triangular lattice fitted to each rectangular block, same particle density;
-    /// Adami walls only).
+    /// triangular lattice fitted to each block, same particle density; a `replace`
+    /// block takes over the sites of the blocks it lies in; Adami walls only).
     #[serde(default, skip_serializing_if = "is_square")]
     pub lattice: crate::params::Lattice,
     /// Random displacement of every fluid particle from its lattice site, as a

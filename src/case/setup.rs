@@ -169,6 +169,18 @@ fn column_pressure(pts: &[Site], subs: &[(f64, f64)], phases: &[PhaseConstants; 
     pressure
 }
 
+/// The input error for a block the hexagonal lattice cannot fill.
+fn hex_error(e: hexagonal::LatticeError, file: &str) -> SphError {
+    match e {
+        hexagonal::LatticeError::Overlap { k, m } => SphError::input(file, format!("fluid[{k}]"), format!("overlaps fluid[{m}] (set replace = true on fluid[{k}] to carve it out)")),
+        hexagonal::LatticeError::Uncovered { k } => SphError::input(
+            file,
+            format!("fluid[{k}]"),
+            "with lattice = \"hexagonal\" a replace block takes over the sites of the blocks before it, but this one reaches outside them (place it inside them, or use the square lattice)",
+        ),
+    }
+}
+
 /// Set every fluid particle's C to the case's initial field at its position (no
 /// field: C is left as it is).
 pub fn fill_initial_field(case: &Case, p: &mut Particles) {
@@ -189,7 +201,7 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
     // each site (x, z, phase, sub-lattice) and its cell: width and height [m]
     let hex = (n.lattice == Lattice::Hexagonal).then(|| hexagonal::fit(&case.fluid, dx));
     let (pts, cells): (Vec<Site>, Vec<(f64, f64)>) = match &hex {
-        Some(fitted) => hexagonal::sites(&case.fluid, fitted).into_iter().map(|s| ((s.x, s.z, s.phase, 0), (fitted[s.block].dx, fitted[s.block].dz))).unzip(),
+        Some(fitted) => hexagonal::sites(&case.fluid, fitted).map_err(|e| hex_error(e, file))?.into_iter().map(|s| ((s.x, s.z, s.phase, 0), s.cell)).unzip(),
         None => {
             let pts = square_sites(case, &subs, dx, file)?;
             let cells = vec![(dx, dx); pts.len()];
@@ -248,8 +260,10 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
         background_pressure: n.background_pressure,
         surface_tension: crate::physics::surface_tension::SurfaceTensionParams { sigma: n.sigma, curvature_correction: n.curvature_correction, density_scaled: n.csf_density_scaled },
         xsph: n.xsph,
+        artificial_stress: n.artificial_stress,
         continuity: n.continuity,
         scheme: n.scheme,
+        riemann_diffusion: n.riemann_diffusion,
         wall_model: n.wall_model,
         wall: WallParams {
             spacing: n.wall_spacing.unwrap_or(dx),

@@ -102,6 +102,12 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
     non_negative(n.background_pressure, file, "numerics.background_pressure", "Pa")?;
     non_negative(n.sigma, file, "numerics.sigma", "N/m")?;
     check(n.xsph.is_finite() && (0.0..=1.0).contains(&n.xsph), file, "numerics.xsph", || format!("{} must be in [0, 1]", n.xsph))?;
+    check(n.riemann_diffusion.is_finite() && (0.0..=1.0).contains(&n.riemann_diffusion), file, "numerics.riemann_diffusion", || {
+        format!("{} must be in [0, 1] (1: the Riemann scheme's density diffusion as Zhang et al. 2017, 0: off)", n.riemann_diffusion)
+    })?;
+    check(n.artificial_stress.is_finite() && (0.0..=1.0).contains(&n.artificial_stress), file, "numerics.artificial_stress", || {
+        format!("{} must be in [0, 1] (Monaghan's ε; 0.2 is his value)", n.artificial_stress)
+    })?;
     if let Some(s) = n.wall_spacing {
         positive(s, file, "numerics.wall_spacing", "m")?;
         check(n.wall_model == crate::params::WallModel::Repulsive || s == n.dx, file, "numerics.wall_spacing", || {
@@ -209,9 +215,6 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
                 area += std::f64::consts::PI * r * r;
             }
         }
-        check(n.lattice != crate::params::Lattice::Hexagonal || (b.shape == Shape::Rectangle && !b.replace), file, &format!("fluid[{k}]"), || {
-            "lattice = \"hexagonal\" fills rectangles only, without replace (use the square lattice for circles and carved blocks)".to_string()
-        })?;
         let (x0, x1, z0, z1) = block_bbox(b);
         check(x0 >= d.x_min && x1 <= d.x_max && z0 >= d.z_min && z1 <= d.z_max, file, &format!("fluid[{k}]"), || {
             format!("block [{x0}, {x1}] × [{z0}, {z1}] m lies outside the domain [{}, {}] × [{}, {}] m", d.x_min, d.x_max, d.z_min, d.z_max)

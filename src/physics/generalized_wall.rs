@@ -326,6 +326,8 @@ pub(crate) mod tests {
             background_pressure: 0.0,
             surface_tension: crate::physics::surface_tension::SurfaceTensionParams { sigma: 0.0, curvature_correction: false, density_scaled: false },
             xsph: 0.0,
+            artificial_stress: 0.0,
+            riemann_diffusion: 1.0,
             continuity: ContinuityForm::Volume,
             scheme: Default::default(),
             wall_model: WallModel::Adami,

@@ -2,6 +2,7 @@
 //! equation of Zamanipour, Omidvar & Tayebi (2017) they implement. Pair terms are
 //! small inline functions; `crate::rates` fuses them into one gather pass.
 
+pub mod artificial_stress;
 pub mod concentration;
 pub mod conservative_shepard;
 pub mod continuity;

@@ -27,7 +27,8 @@
 //! phase (the correction Fourtakas et al. 2019 make to δ-SPH's diffusion: without
 //! it a resting column's density diffuses towards a linear pressure through the
 //! interface) and is left out between phases, where the hydrostatic difference
-//! depends on the unknown interface height.
+//! depends on the unknown interface height. `numerics.riemann_diffusion` = κ_d
+//! scales it (1 by default, 0 off).
 //!
 //! With `numerics.chi` > 0 the paper's interface term (8) is added between phases
 //! in the same form as in the paper's pair: R_ij = χ(ρ_l−ρ_g)/(ρ_l+ρ_g) times the
@@ -90,12 +91,14 @@ pub struct RiemannPair {
     pub background_pressure: f64,
     /// g [m/s²], for the hydrostatic part removed from (p_L − p_R)_d.
     pub gravity: f64,
+    /// κ_d [-] multiplying (p_L − p_R)_d (`numerics.riemann_diffusion`).
+    pub diffusion: f64,
     pub phases: [PhaseConstants; 2],
 }
 
 impl RiemannPair {
     pub fn new(params: &SolverParams) -> Self {
-        Self { bracket: BracketContext::new(params), background_pressure: params.background_pressure, gravity: params.gravity, phases: params.phases }
+        Self { bracket: BracketContext::new(params), background_pressure: params.background_pressure, gravity: params.gravity, diffusion: params.riemann_diffusion, phases: params.phases }
     }
 }
 
@@ -107,7 +110,7 @@ impl PairCore for RiemannPair {
         let r = j.r2.sqrt();
         let (dx, dz) = (-j.rx / r, -j.rz / r);
         let rho_bar = 0.5 * (i.rho + j.rho);
-        let dp = if j.same { i.p - j.p + rho_bar * self.gravity * j.rz } else { 0.0 };
+        let dp = if j.same { self.diffusion * (i.p - j.p + rho_bar * self.gravity * j.rz) } else { 0.0 };
         let (ki, kj) = (&self.phases[i.phase], &self.phases[j.phase]);
         let l = Side { rho: i.rho, c: i.c, u: i.vx * dx + i.vz * dz, p: i.p };
         let rr = Side { rho: j.rho, c: f.sound(j.j, j.rho, kj), u: f.p.vx[j.j] * dx + f.p.vz[j.j] * dz, p: j.p };
@@ -121,7 +124,8 @@ impl PairCore for RiemannPair {
 
     fn describe(&self) -> String {
         format!(
-            "Riemann pair (Zhang, Hu & Adams 2017; Rezavand, Zhang & Hu 2020): p*, u* of the two-phase acoustic Riemann problem, limiter η = {LIMITER_ETA}, hydrostatic part removed within a phase; {}{}; P_b = {} Pa",
+            "Riemann pair (Zhang, Hu & Adams 2017; Rezavand, Zhang & Hu 2020): p*, u* of the two-phase acoustic Riemann problem, limiter η = {LIMITER_ETA}, hydrostatic part removed within a phase{}; {}{}; P_b = {} Pa",
+            if self.diffusion != 1.0 { format!(", scaled by κ_d = {}", self.diffusion) } else { String::new() },
             self.bracket.describe(),
             if self.bracket.chi_coef != 0.0 { format!("; the χ interface term (8) on 2(p* + P_b)/(ρ_iρ_j), χ(ρ_l−ρ_g)/(ρ_l+ρ_g) = {}", self.bracket.chi_coef) } else { String::new() },
             self.background_pressure
@@ -164,5 +168,37 @@ mod tests {
         let (a2, w2) = (side(1.2, 20.0, 0.3, 10.0), side(1000.0, 20.0, -0.05, 1000.0));
         let s2 = interface_state(&a2, &w2, 0.0);
         assert!((s2.p - s.p).abs() < 1e-9 && (s2.u + s.u).abs() < 1e-12);
+    }
+
+    #[test]
+    fn kappa_d_scales_only_the_density_diffusion() {
+        use crate::particles::{Particles, Phase};
+        let mut params = crate::physics::generalized_wall::tests::params();
+        params.scheme = crate::params::SchemeKind::Riemann;
+        params.chi = 0.0;
+        let dx = params.dx;
+        // two water particles at rest side by side, i at 200 Pa more than j
+        let mut p = Particles::default();
+        p.push_fluid(0.0, 0.0, 1000.0, 1000.0 * dx * dx, Phase::Water);
+        p.push_fluid(dx, 0.0, 1000.0, 1000.0 * dx * dx, Phase::Water);
+        p.p[0] = 300.0;
+        p.p[1] = 100.0;
+        let volume = [dx * dx, dx * dx];
+        let fields = Fields { p: &p, volume: &volume, sound: &[], conc_norm: &[], interface: None };
+        let grad = crate::kernel::GradFactor::new(params.h);
+        let own = fields.own(0, &params.phases);
+        let pair = fields.pair(&own, 1, &grad, 4.0 * params.h * params.h);
+        let rates = |kappa: f64| {
+            let core = RiemannPair::new(&crate::params::SolverParams { riemann_diffusion: kappa, ..params });
+            let mut s = Sums::default();
+            let b = core.bracket(&own, &pair, &fields, &mut s);
+            (s.drho, b)
+        };
+        let (full, half, off) = (rates(1.0), rates(0.5), rates(0.0));
+        // at rest the density rate is the diffusion alone: the higher pressure loses density
+        assert!(full.0 < 0.0 && off.0 == 0.0, "{full:?} {off:?}");
+        assert!((half.0 - 0.5 * full.0).abs() < 1e-12 * full.0.abs());
+        // the momentum bracket does not depend on it
+        assert_eq!(full.1, off.1);
     }
 }

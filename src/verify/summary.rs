@@ -64,6 +64,8 @@ pub fn param_pairs(s: &RunSummary) -> Vec<(String, String)> {
         ("alpha [-]".into(), format!("{}", p.alpha)),
         ("delta [-]".into(), format!("{}", p.delta)),
         ("xsph [-]".into(), format!("{}", p.xsph)),
+        ("artificial_stress [-]".into(), format!("{}", p.artificial_stress)),
+        ("riemann_diffusion [-]".into(), format!("{}", p.riemann_diffusion)),
         ("shepard_period [steps]".into(), format!("{}", p.shepard_period)),
         ("shepard_form".into(), enum_name(&p.shepard_form)),
         ("cfl [-]".into(), format!("{}", p.cfl)),
