@@ -15,8 +15,8 @@
 //! entry in [`PairTerms`] and [`Scheme::resolve`].
 
 use crate::kernel::{GradFactor, SUPPORT};
-use crate::physics::artificial_stress::ArtificialStress;
 use crate::params::{SchemeKind, SolverParams, WallModel};
+use crate::physics::artificial_stress::ArtificialStress;
 use crate::physics::concentration::{compression, SoluteFlux};
 use crate::physics::density_diffusion::DeltaSph;
 use crate::physics::generalized_wall::AdamiWalls;

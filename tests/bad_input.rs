@@ -235,3 +235,29 @@ fn free_slip_segments_exist_and_need_adami_walls() {
     }
     assert!((p.n_fluid..p.len()).any(|k| p.is_slip(k)));
 }
+
+#[test]
+fn new_numerics_options_are_checked() {
+    assert_names(&err(BASE, &["numerics.artificial_stress=-0.1"]), "numerics.artificial_stress", &["[0, 1]"]);
+    assert_names(&err(BASE, &["numerics.scheme=riemann", "numerics.chi=0", "numerics.riemann_diffusion=2"]), "numerics.riemann_diffusion", &["[0, 1]"]);
+    // κ_d has no meaning for the paper's scheme
+    assert_names(&err(BASE, &["numerics.riemann_diffusion=0"]), "numerics.riemann_diffusion", &["riemann"]);
+}
+
+#[test]
+fn hexagonal_lattice_carves_circles_inside_the_water_only() {
+    let bubble = |cz: f64| {
+        BASE.replace("[[wall]]", &format!("[[fluid]]\nphase = \"air\"\nshape = \"circle\"\ncx = 0.5\ncz = {cz}\nr = 0.1\nreplace = true\n[[wall]]"))
+    };
+    let hex = ["numerics.lattice=hexagonal", "numerics.wall_model=adami"];
+    // a bubble poking out of the water's top is refused, naming the block
+    assert_names(&err(&bubble(0.45), &hex), "fluid[1]", &["hexagonal", "replace", "outside"]);
+    // inside, it takes over the water's sites: as many particles as the water alone
+    let sets: Vec<String> = hex.iter().map(|s| s.to_string()).collect();
+    let with = build(&parse_case(&bubble(0.25), "case.toml", &sets).unwrap(), "case.toml").unwrap().particles;
+    let without = build(&parse_case(BASE, "case.toml", &sets).unwrap(), "case.toml").unwrap().particles;
+    assert_eq!(with.n_fluid, without.n_fluid);
+    let air = (0..with.n_fluid).filter(|&i| with.phase[i] == twophase_sph::particles::Phase::Air).count();
+    // π·0.1²/0.05² = 12.6 cells
+    assert!((10..=16).contains(&air), "{air} air particles");
+}

@@ -121,6 +121,8 @@ const FIELDS: &[(&str, &str)] = &[
     ("numerics.background_pressure", "numerics.background_pressure"),
     ("numerics.alpha", "numerics.alpha"),
     ("numerics.xsph", "numerics.xsph"),
+    ("numerics.artificial_stress", "numerics.artificial_stress"),
+    ("numerics.riemann_diffusion", "numerics.riemann_diffusion"),
     ("numerics.wall_spacing", "numerics.wall_spacing"),
     ("numerics.still_water_level", "numerics.still_water_level"),
     ("numerics.still_water_depth", "numerics.still_water_depth"),
