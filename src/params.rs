@@ -125,7 +125,7 @@ pub enum WallStrength {
     Sphysics,
 }
 
-fn unit_scale() -> f64 {
+pub(crate) fn unit_scale() -> f64 {
     1.0
 }
 

@@ -9,7 +9,7 @@
 //! outline. Each particle carries its cell, Δx_h·Δz_h.
 
 use super::schema::{FluidBlock, FluidPhase, Shape};
-use super::validate::block_bbox;
+use super::validate::{block_bbox, inside};
 
 /// Row spacing over Δx of the ideal triangular lattice of particle density 1/Δx²:
 /// (√3/2)^½ (the column spacing is Δx over it).
@@ -93,10 +93,7 @@ fn claims(b: &FluidBlock, x: f64, z: f64) -> bool {
             let (x0, x1, z0, z1) = block_bbox(b);
             x >= x0 && x < x1 && z >= z0 && z < z1
         }
-        Shape::Circle => {
-            let (cx, cz, r) = (b.cx.unwrap_or(0.0), b.cz.unwrap_or(0.0), b.r.unwrap_or(0.0));
-            (x - cx).powi(2) + (z - cz).powi(2) < r * r
-        }
+        Shape::Circle => inside(b, x, z, 0.0),
     }
 }
 

@@ -57,10 +57,6 @@ fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }
 
-fn d_unit() -> f64 {
-    1.0
-}
-
 fn is_unit(v: &f64) -> bool {
     *v == 1.0
 }
@@ -307,7 +303,7 @@ pub struct Numerics {
     /// part) in the Riemann scheme's interface velocity u*, the scheme's density
     /// diffusion (`physics::riemann`). Default 1 (Zhang et al. 2017); 0 turns it
     /// off. Read only with `scheme = "riemann"`.
-    #[serde(default = "d_unit", skip_serializing_if = "is_unit")]
+    #[serde(default = "crate::params::unit_scale", skip_serializing_if = "is_unit")]
     pub riemann_diffusion: f64,
     /// "repulsive" (default: Monaghan & Kos / Rogers et al. force from one line of
     /// boundary particles) or "adami" (Adami et al. 2012 generalised wall: layers

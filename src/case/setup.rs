@@ -11,7 +11,7 @@
 
 use super::hexagonal;
 use super::schema::{Case, FluidBlock, FluidPhase, Shape, Side, WallLine};
-use super::validate::block_bbox;
+use super::validate::{block_bbox, inside};
 use crate::error::{Result, SphError};
 use crate::params::{Lattice, PhaseConstants, SchemeKind, SolverParams, WallModel, WallParams, WallStrength};
 use crate::particles::{Particles, Phase};
@@ -46,19 +46,6 @@ fn phase_of(p: FluidPhase) -> Phase {
 
 /// Slack for "inside" tests, relative to Δx.
 const INSIDE_TOL: f64 = 1e-9;
-
-fn inside(b: &FluidBlock, x: f64, z: f64, tol: f64) -> bool {
-    match b.shape {
-        Shape::Rectangle => {
-            let (x0, x1, z0, z1) = block_bbox(b);
-            x > x0 + tol && x < x1 - tol && z > z0 + tol && z < z1 - tol
-        }
-        Shape::Circle => {
-            let (cx, cz, r) = (b.cx.unwrap_or(0.0), b.cz.unwrap_or(0.0), b.r.unwrap_or(0.0));
-            (x - cx).powi(2) + (z - cz).powi(2) < (r - tol).powi(2)
-        }
-    }
-}
 
 /// The earlier block whose particles occupy (x, z), if any: inside block m and not
 /// carved out by a later `replace` block.
@@ -139,7 +126,7 @@ fn square_sites(case: &Case, subs: &[(f64, f64)], dx: f64, file: &str) -> Result
             for (x, z) in lattice(b, dx, o) {
                 if !b.replace {
                     if let Some(m) = covering_block(&case.fluid[..k], x, z, tol) {
-                        return Err(SphError::input(file, format!("fluid[{k}]"), format!("overlaps fluid[{m}] (set replace = true on fluid[{k}] to carve it out)")));
+                        return Err(overlap_error(file, k, m));
                     }
                 }
                 pts.push((x, z, b.phase, sub));
@@ -169,10 +156,15 @@ fn column_pressure(pts: &[Site], subs: &[(f64, f64)], phases: &[PhaseConstants; 
     pressure
 }
 
+/// The input error for block k overlapping the earlier block m without `replace`.
+fn overlap_error(file: &str, k: usize, m: usize) -> SphError {
+    SphError::input(file, format!("fluid[{k}]"), format!("overlaps fluid[{m}] (set replace = true on fluid[{k}] to carve it out)"))
+}
+
 /// The input error for a block the hexagonal lattice cannot fill.
 fn hex_error(e: hexagonal::LatticeError, file: &str) -> SphError {
     match e {
-        hexagonal::LatticeError::Overlap { k, m } => SphError::input(file, format!("fluid[{k}]"), format!("overlaps fluid[{m}] (set replace = true on fluid[{k}] to carve it out)")),
+        hexagonal::LatticeError::Overlap { k, m } => overlap_error(file, k, m),
         hexagonal::LatticeError::Uncovered { k } => SphError::input(
             file,
             format!("fluid[{k}]"),

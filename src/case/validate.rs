@@ -86,6 +86,21 @@ pub fn block_bbox(b: &FluidBlock) -> (f64, f64, f64, f64) {
     }
 }
 
+/// Whether (x, z) lies inside block `b`, its outline drawn in by `tol` [m]
+/// (outwards for a negative `tol`).
+pub fn inside(b: &FluidBlock, x: f64, z: f64, tol: f64) -> bool {
+    match b.shape {
+        Shape::Rectangle => {
+            let (x0, x1, z0, z1) = block_bbox(b);
+            x > x0 + tol && x < x1 - tol && z > z0 + tol && z < z1 - tol
+        }
+        Shape::Circle => {
+            let (cx, cz, r) = (b.cx.unwrap_or(0.0), b.cz.unwrap_or(0.0), b.r.unwrap_or(0.0));
+            (x - cx).powi(2) + (z - cz).powi(2) < (r - tol).powi(2)
+        }
+    }
+}
+
 /// Validate all ranges.
 pub fn validate(c: &Case, file: &str) -> Result<()> {
     let n = &c.numerics;
