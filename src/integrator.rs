@@ -5,8 +5,10 @@
 //! The filter rescales C with ρ so that each particle's solute C_i m_i/ρ_i is
 //! unchanged by it. With `concentration.fixed_particles` only C is advanced (no Shepard filter,
 //! positions, velocities and densities untouched).
-//! Two rate evaluations per step. Δt comes from the rates at φ^n
-//! ([`crate::timestep`]). The per-phase density filter (`numerics.shepard_form`:
+//! Two rate evaluations per step (`numerics.integrator = "epec"`, default), or
+//! one (`"pec"`, PySPH's `PECIntegrator`): the predictor then takes the previous
+//! step's rate(φ^{n−½}), kept across steps (and in checkpoints). Δt comes from
+//! the predictor's rates ([`crate::timestep`]; with "pec" and the sound speeds of φ^n). The per-phase density filter (`numerics.shepard_form`:
 //! the Shepard filter or its volume-conserving form) runs at the start of every
 //! N-th step. Every [`REORDER_BUILDS`] neighbour-list rebuilds the fluid
 //! particles are re-sorted by cell (deterministically) so that neighbours stay
@@ -14,7 +16,7 @@
 
 use crate::neighbours::reorder::CellOrder;
 use crate::neighbours::{NeighbourList, NeighbourState, PairKernel};
-use crate::params::{SolverParams, WallModel};
+use crate::params::{IntegratorKind, SolverParams, WallModel};
 use crate::particles::{Particles, ReorderScratch};
 use crate::physics::generalized_wall::GeneralizedWalls;
 use crate::physics::eos::tait_pressure;
@@ -40,6 +42,10 @@ pub struct IntegratorState {
     /// `NeighbourList::builds` at the last cell-order sort of the particles.
     #[serde(default = "first_build")]
     pub sorted_at: u64,
+    /// The last evaluation's rates, which the next predictor takes with
+    /// `integrator = "pec"` (empty otherwise, and before the first evaluation).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rates: Vec<Rate>,
 }
 
 fn first_build() -> u64 {
@@ -64,6 +70,12 @@ pub struct Integrator {
     pub nl: NeighbourList,
     /// Rates of the last evaluation.
     pub rates: Vec<Rate>,
+    /// Whether `rates` belong to the particles' present order and run (false
+    /// before the first evaluation and after [`Self::restart_clock`]).
+    rates_valid: bool,
+    rate_scratch: Vec<Rate>,
+    /// Rate evaluations by this integrator (not saved in checkpoints).
+    pub evaluations: u64,
     /// Dummy-particle states of the Adami wall model (empty for the repulsive one).
     pub walls: GeneralizedWalls,
     /// Colour, normal and curvature fields (surface tension; empty when σ = 0).
@@ -111,6 +123,9 @@ impl Integrator {
             step: 0,
             nl,
             rates: vec![Rate::default(); n],
+            rates_valid: false,
+            rate_scratch: Vec::with_capacity(n),
+            evaluations: 0,
             walls,
             interface: InterfaceFields::default(),
             conc_norm: Vec::new(),
@@ -134,7 +149,9 @@ impl Integrator {
 
     /// The state to save between steps.
     pub fn state(&self) -> IntegratorState {
-        IntegratorState { t: self.t, step: self.step, neighbours: self.nl.state(), sorted_at: self.sorted_at }
+        let carried = self.scheme.params.integrator == IntegratorKind::Pec && self.rates_valid;
+        let rates = if carried { self.rates.clone() } else { Vec::new() };
+        IntegratorState { t: self.t, step: self.step, neighbours: self.nl.state(), sorted_at: self.sorted_at, rates }
     }
 
     /// An integrator that continues from `s` with particles `p` exactly as the
@@ -145,6 +162,10 @@ impl Integrator {
         integ.t = s.t;
         integ.sorted_at = s.sorted_at;
         integ.step = s.step;
+        if s.rates.len() == p.n_fluid {
+            integ.rates.copy_from_slice(&s.rates);
+            integ.rates_valid = true;
+        }
         // the Adami transposition is keyed on the build count: redo it from the
         // restored list
         integ.walls = GeneralizedWalls::default();
@@ -176,6 +197,30 @@ impl Integrator {
             self.scheme = Scheme::resolve(params);
         }
         evaluate_with(&pairs, &aux, &self.scheme, &mut self.rates);
+        self.rates_valid = true;
+        self.evaluations += 1;
+    }
+
+    /// Set the clock to t = 0, step 0 (after the relaxation) and drop the rates
+    /// carried to the next predictor: the first step evaluates afresh.
+    pub fn restart_clock(&mut self) {
+        self.t = 0.0;
+        self.step = 0;
+        self.rates_valid = false;
+    }
+
+    /// The predictor's rates and the time step from them: rate(φ^n) with "epec"
+    /// (one evaluation here), the carried rate(φ^{n−½}) with "pec" (an evaluation
+    /// only when none is carried), whose Δt takes the sound speeds of φ^n.
+    fn predictor_rates(&mut self, p: &mut Particles, params: &SolverParams) -> TimeStep {
+        if params.integrator == IntegratorKind::Pec {
+            if !self.rates_valid {
+                self.eval(p, params);
+            }
+            return time_step(p, &self.rates, &[], params);
+        }
+        self.eval(p, params);
+        time_step(p, &self.rates, &self.sound, params)
     }
 
     /// Advance one step, with Δt capped at `dt_cap` (to land on output times).
@@ -201,8 +246,7 @@ impl Integrator {
                 p.conc[..n].par_iter_mut().enumerate().for_each(|(i, c)| *c *= rho[i] / rho0[i]);
             }
         }
-        self.eval(p, params);
-        let ts = time_step(p, &self.rates, &self.sound, params);
+        let ts = self.predictor_rates(p, params);
         let dt = ts.dt.min(dt_cap);
         let half = 0.5 * dt;
         let conc = params.concentration.active;
@@ -221,6 +265,12 @@ impl Integrator {
     pub fn sort_by_cell(&mut self, p: &mut Particles) {
         self.cell_order.compute(p, self.nl.radius);
         p.reorder_fluid(&self.cell_order.order, &mut self.reorder_scratch);
+        if self.rates_valid {
+            // the carried rates follow their particles
+            self.rate_scratch.clear();
+            self.rate_scratch.extend(self.cell_order.order.iter().map(|&o| self.rates[o as usize]));
+            self.rates.copy_from_slice(&self.rate_scratch);
+        }
         self.nl.build(p);
         self.sorted_at = self.nl.builds;
     }
@@ -276,8 +326,7 @@ impl Integrator {
     /// The fixed-particle step: the same predictor–corrector for C alone.
     fn advance_concentration_only(&mut self, p: &mut Particles, params: &SolverParams, dt_cap: f64) -> TimeStep {
         let n = p.n_fluid;
-        self.eval(p, params);
-        let ts = time_step(p, &self.rates, &self.sound, params);
+        let ts = self.predictor_rates(p, params);
         let dt = ts.dt.min(dt_cap);
         self.x0.copy_from_slice(&p.x[..n]);
         self.z0.copy_from_slice(&p.z[..n]);

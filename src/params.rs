@@ -222,6 +222,28 @@ impl SchemeKind {
     }
 }
 
+/// How a step advances the state (`numerics.integrator`; `crate::integrator`).
+/// Both are the predictor–corrector φ^{n+1} = φ^n + Δt·rate(φ^{n+½}); they differ in
+/// the rates of the predictor φ^{n+½} = φ^n + ½Δt·rate(·), in PySPH's names:
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum IntegratorKind {
+    /// Evaluate–predict–evaluate–correct (default; SPHysics, the paper): the
+    /// predictor takes rate(φ^n), two evaluations per step.
+    #[default]
+    Epec,
+    /// Predict–evaluate–correct (PySPH's `PECIntegrator`, the default of its WCSPH
+    /// scheme): the predictor takes the previous step's rate(φ^{n−½}), one
+    /// evaluation per step.
+    Pec,
+}
+
+impl IntegratorKind {
+    pub fn is_epec(&self) -> bool {
+        *self == IntegratorKind::Epec
+    }
+}
+
 /// Everything the time loop and the force evaluation need.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SolverParams {
@@ -268,6 +290,9 @@ pub struct SolverParams {
     /// 2017); absent (1) in a run.json written before it existed.
     #[serde(default = "unit_scale")]
     pub riemann_diffusion: f64,
+    /// Time integrator. Default `Epec`; absent in a run.json written before it existed.
+    #[serde(default, skip_serializing_if = "IntegratorKind::is_epec")]
+    pub integrator: IntegratorKind,
     /// Wall model. Default repulsive.
     pub wall_model: WallModel,
     /// Wall force parameters.

@@ -21,7 +21,7 @@ use crate::scheme::{Core, Scheme, Walls};
 use rayon::prelude::*;
 
 /// Rates of one fluid particle.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rate {
     /// dv_x/dt [m/s²].
     pub ax: f64,

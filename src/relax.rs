@@ -55,7 +55,6 @@ pub fn relax(case: &Case, p: &mut Particles, integ: &mut Integrator, params: &So
     p.vx[..p.n_fluid].fill(0.0);
     p.vz[..p.n_fluid].fill(0.0);
     crate::case::setup::fill_initial_field(case, p);
-    integ.t = 0.0;
-    integ.step = 0;
+    integ.restart_clock();
     Ok(Some(summary))
 }

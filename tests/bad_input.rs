@@ -242,6 +242,7 @@ fn new_numerics_options_are_checked() {
     assert_names(&err(BASE, &["numerics.scheme=riemann", "numerics.chi=0", "numerics.riemann_diffusion=2"]), "numerics.riemann_diffusion", &["[0, 1]"]);
     // κ_d has no meaning for the paper's scheme
     assert_names(&err(BASE, &["numerics.riemann_diffusion=0"]), "numerics.riemann_diffusion", &["riemann"]);
+    assert_names(&err(BASE, &["numerics.integrator=rk4"]), "numerics.integrator", &["epec", "pec"]);
 }
 
 #[test]

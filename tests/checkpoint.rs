@@ -342,3 +342,9 @@ fn killed_run_resumes_bit_identically_from_the_folder_alone() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("numerics.cfl"), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+#[test]
+fn killed_run_resumes_bit_identically_with_the_pec_integrator() {
+    // the rates carried to the next predictor travel in the checkpoint
+    kill_and_resume("ckpt_kill_pec", 1, &["--set", "numerics.integrator=\"pec\""]);
+}

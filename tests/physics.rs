@@ -106,9 +106,13 @@ fn newtons_third_law_two_phase_blob() {
 }
 
 fn run_steps(threads: usize, steps: usize) -> Particles {
+    run_steps_with(threads, steps, &[])
+}
+
+fn run_steps_with(threads: usize, steps: usize, sets: &[&str]) -> Particles {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     pool.install(|| {
-        let c = common::still_water(&["numerics.dx=0.05"]);
+        let c = common::still_water(&[&["numerics.dx=0.05"], sets].concat());
         let s = build(&c, "still_water.toml").unwrap();
         let (mut p, params) = (s.particles, s.params);
         let mut integ = Integrator::new(&p, &params);
@@ -138,6 +142,67 @@ fn bit_identical_on_one_and_two_threads() {
     assert_eq!(a.id, b.id);
     assert!(a.max_fluid_speed() > 0.0, "something moved");
     assert!(!a.in_setup_order(), "the particles were re-sorted by cell at least once");
+}
+
+#[test]
+fn pec_integrator_is_bit_identical_on_one_and_two_threads() {
+    // as above, with the rates carried from step to step (and permuted with the
+    // particles at the re-sort)
+    let a = run_steps_with(1, 70, &["numerics.integrator=\"pec\""]);
+    let b = run_steps_with(2, 70, &["numerics.integrator=\"pec\""]);
+    let bits = |p: &Particles| [&p.x, &p.z, &p.vx, &p.vz, &p.rho].map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+    assert_eq!(bits(&a), bits(&b));
+    assert!(!a.in_setup_order(), "the particles were re-sorted by cell at least once");
+}
+
+/// A coarse dam break (the PySPH-comparable case at Δx = 0.1 m) stepped `steps`
+/// times; `sort_at`: re-sort the particles by cell before that step.
+fn dam_break_steps(integrator: &str, steps: usize, sort_at: Option<usize>) -> (Particles, Integrator) {
+    let path = common::repo_path("verification/cases/dam_break_pysph.toml");
+    let sets = vec!["numerics.dx=0.1".to_string(), format!("numerics.integrator=\"{integrator}\"")];
+    let c = parse_case(&std::fs::read_to_string(&path).unwrap(), "dam_break_pysph.toml", &sets).unwrap();
+    let s = build(&c, "dam_break_pysph.toml").unwrap();
+    let (mut p, params) = (s.particles, s.params);
+    let mut integ = Integrator::new(&p, &params);
+    integ.reorder_builds = 0;
+    for k in 0..steps {
+        if Some(k) == sort_at {
+            integ.sort_by_cell(&mut p);
+        }
+        integ.advance(&mut p, &params, f64::INFINITY);
+    }
+    (p.to_setup_order(), integ)
+}
+
+#[test]
+fn pec_integrator_evaluates_once_per_step_and_follows_the_two_evaluation_one() {
+    let steps = 400;
+    let (epec, e) = dam_break_steps("epec", steps, None);
+    let (pec, q) = dam_break_steps("pec", steps, None);
+    assert_eq!(e.evaluations, 2 * steps as u64);
+    assert_eq!(q.evaluations, steps as u64 + 1, "one evaluation per step, and one to start");
+    // both second order in Δt: after 400 steps the particles agree to a small
+    // fraction of the largest distance one moved (measured: 9.2e-5 m of 0.50 m)
+    let n = epec.n_fluid;
+    let (mut worst, mut travel) = (0.0f64, 0.0f64);
+    let (start, _) = dam_break_steps("epec", 0, None);
+    for i in 0..n {
+        worst = worst.max((epec.x[i] - pec.x[i]).hypot(epec.z[i] - pec.z[i]));
+        travel = travel.max((epec.x[i] - start.x[i]).hypot(epec.z[i] - start.z[i]));
+    }
+    assert!(travel > 0.1, "the column collapsed: largest travel {travel} m");
+    assert!(worst < 1e-3 * travel, "PEC vs EPEC: {worst:e} m apart, largest travel {travel} m");
+    assert!(worst > 0.0, "PEC takes other predictor rates than EPEC");
+}
+
+#[test]
+fn pec_carried_rates_follow_the_particles_when_they_are_re_sorted() {
+    // a re-sort changes only the order of the neighbour sums (round-off), unless
+    // the carried rates were left at the old indices
+    let (a, _) = dam_break_steps("pec", 200, None);
+    let (b, _) = dam_break_steps("pec", 200, Some(100));
+    let worst = (0..a.n_fluid).map(|i| (a.x[i] - b.x[i]).hypot(a.z[i] - b.z[i])).fold(0.0, f64::max);
+    assert!(worst < 1e-12, "re-sorted run {worst:e} m from the unsorted one");
 }
 
 #[test]

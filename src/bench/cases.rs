@@ -21,18 +21,35 @@ pub struct TimedCase {
     pub file: &'static str,
     /// `--set` overrides (end time, frame interval).
     pub sets: &'static [&'static str],
+    /// Appended to the case's name in the report when not empty: what the
+    /// overrides change besides time and frames.
+    pub variant: &'static str,
 }
 
 /// The cases `--cases` times by default: the dam break of the PySPH comparison to
-/// t = 0.7 s with frames every 0.01 s (as PySPH's `dam_break_2d --tf 0.7`), the
-/// paper's still-water tank, Hysing's bubble and the paper's bubble, each to an end
-/// time that takes 10–15 s on one core.
-pub const DEFAULT_CASES: [TimedCase; 4] = [
-    TimedCase { file: "verification/cases/dam_break_pysph.toml", sets: &["time.end=0.7", "time.output_interval=0.01"] },
-    TimedCase { file: "verification/cases/still_water.toml", sets: &["time.end=0.1", "time.output_interval=0.01"] },
-    TimedCase { file: "verification/cases/hysing_bubble.toml", sets: &["time.end=1.0", "time.output_interval=0.05"] },
-    TimedCase { file: "verification/cases/rising_bubble.toml", sets: &["time.end=0.05", "time.output_interval=0.01"] },
+/// t = 0.7 s with frames every 0.01 s (as PySPH's `dam_break_2d --tf 0.7`), with
+/// our default integrator (two evaluations per step) and with PySPH's (`"pec"`,
+/// one), the paper's still-water tank, Hysing's bubble and the paper's bubble,
+/// each to an end time that takes 10–15 s on one core.
+pub const DEFAULT_CASES: [TimedCase; 5] = [
+    TimedCase { file: "verification/cases/dam_break_pysph.toml", sets: &["time.end=0.7", "time.output_interval=0.01"], variant: "" },
+    TimedCase { file: "verification/cases/dam_break_pysph.toml", sets: &["time.end=0.7", "time.output_interval=0.01", "numerics.integrator=pec"], variant: "integrator = pec" },
+    TimedCase { file: "verification/cases/still_water.toml", sets: &["time.end=0.1", "time.output_interval=0.01"], variant: "" },
+    TimedCase { file: "verification/cases/hysing_bubble.toml", sets: &["time.end=1.0", "time.output_interval=0.05"], variant: "" },
+    TimedCase { file: "verification/cases/rising_bubble.toml", sets: &["time.end=0.05", "time.output_interval=0.01"], variant: "" },
 ];
+
+impl TimedCase {
+    /// The case's name in the report: the file's stem, and the variant after a comma.
+    pub fn name(&self) -> String {
+        let stem = Path::new(self.file).file_stem().map_or_else(|| self.file.to_string(), |s| s.to_string_lossy().into_owned());
+        if self.variant.is_empty() {
+            stem
+        } else {
+            format!("{stem}, {}", self.variant)
+        }
+    }
+}
 
 /// Rounds by default.
 pub const DEFAULT_ROUNDS: usize = 3;
@@ -178,10 +195,9 @@ fn time_ours(spec: &CasesSpec, case: &TimedCase, threads: usize, round: usize) -
     }
     let (usage, _) = time_child(cmd)?;
     let f = run_facts(&out)?;
-    let name = Path::new(case.file).file_stem().map_or_else(|| case.file.to_string(), |s| s.to_string_lossy().into_owned());
     let _ = std::fs::remove_dir_all(&out);
     Ok(CaseRun {
-        case: name,
+        case: case.name(),
         code: "ours".into(),
         threads,
         round,

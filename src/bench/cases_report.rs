@@ -98,11 +98,15 @@ pub fn criteria(runs: &[CaseRun], peer_case: Option<&str>) -> Vec<(String, Optio
     let best: Vec<CaseRun> = fastest(runs).into_iter().map(|(r, _)| r).collect();
     let wall = |case: &str, ours: bool, t: usize| best.iter().find(|r| r.case == case && (r.code == "ours") == ours && r.threads == t).map(|r| r.usage.wall_s);
     let mut out = Vec::new();
-    if let Some(case) = peer_case {
-        let ratio = wall(case, true, 1).zip(wall(case, false, 1)).map(|(o, p)| o / p);
-        out.push((format!("{case}: our 1-thread wall time / the peer's serial ≤ {:.3}", PEER_RATIO_MAX), ratio, ratio.map(|r| r <= PEER_RATIO_MAX)));
-        let s = wall(case, true, 1).zip(wall(case, true, 2)).map(|(a, b)| a / b);
-        out.push((format!("{case}: our speed-up 1 → 2 threads ≥ {TWO_THREAD_SPEEDUP_MIN}"), s, s.map(|s| s >= TWO_THREAD_SPEEDUP_MIN)));
+    if let Some(peer) = peer_case {
+        // the peer's case as we run it, and its variants ("case, variant")
+        let ours = best.iter().filter(|r| r.code == "ours" && r.threads == 1 && (r.case == peer || r.case.starts_with(&format!("{peer}, "))));
+        for case in ours.map(|r| r.case.as_str()) {
+            let ratio = wall(case, true, 1).zip(wall(peer, false, 1)).map(|(o, p)| o / p);
+            out.push((format!("{case}: our 1-thread wall time / the peer's serial ≤ {:.3}", PEER_RATIO_MAX), ratio, ratio.map(|r| r <= PEER_RATIO_MAX)));
+            let s = wall(case, true, 1).zip(wall(case, true, 2)).map(|(a, b)| a / b);
+            out.push((format!("{case}: our speed-up 1 → 2 threads ≥ {TWO_THREAD_SPEEDUP_MIN}"), s, s.map(|s| s >= TWO_THREAD_SPEEDUP_MIN)));
+        }
     }
     for r in best.iter().filter(|r| r.code == "ours" && r.threads == 1) {
         let s = switches_per_step(r);
@@ -193,18 +197,22 @@ mod tests {
 
     #[test]
     fn criteria_compare_with_the_peer_and_count_switches() {
-        let runs = [run("ours", 1, 3.0, Some(1000), 500), run("ours", 2, 1.6, Some(1000), 9000), run("PySPH", 1, 10.0, None, 0), run("PySPH", 2, 6.0, None, 0)];
+        let variant = |threads, wall| CaseRun { case: "db, integrator = pec".into(), ..run("ours", threads, wall, Some(1000), 100) };
+        let runs = [run("ours", 1, 3.0, Some(1000), 500), run("ours", 2, 1.6, Some(1000), 9000), variant(1, 4.0), variant(2, 3.0), run("PySPH", 1, 10.0, None, 0), run("PySPH", 2, 6.0, None, 0)];
         let c = criteria(&runs, Some("db"));
-        assert_eq!(c.len(), 3);
+        assert_eq!(c.len(), 6, "{c:?}");
         assert_eq!((c[0].1, c[0].2), (Some(0.3), Some(true)));
         assert_eq!(c[1].2, Some(true));
-        assert_eq!((c[2].1, c[2].2), (Some(0.5), Some(true)));
+        // the variant against the same peer run
+        assert!(c[2].0.starts_with("db, integrator = pec: our 1-thread") && c[2].1 == Some(0.4) && c[2].2 == Some(false), "{c:?}");
+        assert_eq!(c[3].2, Some(false));
+        assert_eq!((c[4].1, c[4].2), (Some(0.5), Some(true)));
         let m = Machine { cpu_model: "cpu".into(), cores: 2, load_before: [0.1; 3], commit: "abc".into(), date: "today".into() };
         let dir = std::env::temp_dir().join(format!("sph_cases_report_{}", std::process::id()));
         write(&dir, &CasesReport { machine: &m, load_after: [0.2; 3], rounds: 1, runs: &runs, peer_case: Some("db") }).unwrap();
         let md = std::fs::read_to_string(dir.join("performance/cases.md")).unwrap();
         assert!(md.contains("| db | PySPH | 1 |") && md.contains("PASS"), "{md}");
-        assert_eq!(std::fs::read_to_string(dir.join("performance/cases.csv")).unwrap().lines().count(), 5);
+        assert_eq!(std::fs::read_to_string(dir.join("performance/cases.csv")).unwrap().lines().count(), 7);
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

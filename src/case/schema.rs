@@ -305,6 +305,11 @@ pub struct Numerics {
     /// off. Read only with `scheme = "riemann"`.
     #[serde(default = "crate::params::unit_scale", skip_serializing_if = "is_unit")]
     pub riemann_diffusion: f64,
+    /// "epec" (default: the paper's predictor–corrector, the predictor from
+    /// rate(φ^n), two evaluations per step) or "pec" (PySPH's default: the
+    /// predictor from the previous step's rate(φ^{n−½}), one evaluation per step).
+    #[serde(default, skip_serializing_if = "crate::params::IntegratorKind::is_epec")]
+    pub integrator: crate::params::IntegratorKind,
     /// "repulsive" (default: Monaghan & Kos / Rogers et al. force from one line of
     /// boundary particles) or "adami" (Adami et al. 2012 generalised wall: layers
     /// of dummy particles behind each wall line, pressure extrapolated per phase).

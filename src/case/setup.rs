@@ -256,6 +256,7 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
         continuity: n.continuity,
         scheme: n.scheme,
         riemann_diffusion: n.riemann_diffusion,
+        integrator: n.integrator,
         wall_model: n.wall_model,
         wall: WallParams {
             spacing: n.wall_spacing.unwrap_or(dx),

@@ -69,6 +69,7 @@ pub fn param_pairs(s: &RunSummary) -> Vec<(String, String)> {
         ("shepard_period [steps]".into(), format!("{}", p.shepard_period)),
         ("shepard_form".into(), enum_name(&p.shepard_form)),
         ("cfl [-]".into(), format!("{}", p.cfl)),
+        ("integrator".into(), enum_name(&p.integrator)),
         ("g [m/s^2]".into(), format!("{}", p.gravity)),
         ("sigma [N/m]".into(), format!("{}", p.surface_tension.sigma)),
         ("curvature_correction".into(), format!("{}", p.surface_tension.curvature_correction)),
