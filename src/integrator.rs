@@ -8,7 +8,7 @@
 //! Two rate evaluations per step (`numerics.integrator = "epec"`, default), or
 //! one (`"pec"`, PySPH's `PECIntegrator`): the predictor then takes the previous
 //! step's rate(φ^{n−½}), kept across steps (and in checkpoints). Δt comes from
-//! the predictor's rates ([`crate::timestep`]; with "pec" and the sound speeds of φ^n). The per-phase density filter (`numerics.shepard_form`:
+//! the predictor's rates and their evaluation's sound speeds ([`crate::timestep`]). The per-phase density filter (`numerics.shepard_form`:
 //! the Shepard filter or its volume-conserving form) runs at the start of every
 //! N-th step. Every [`REORDER_BUILDS`] neighbour-list rebuilds the fluid
 //! particles are re-sorted by cell (deterministically) so that neighbours stay
@@ -46,6 +46,10 @@ pub struct IntegratorState {
     /// `integrator = "pec"` (empty otherwise, and before the first evaluation).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub rates: Vec<Rate>,
+    /// The last evaluation's sound speeds [m/s], which the next time step takes
+    /// with `integrator = "pec"` (empty otherwise or when it computed none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sound: Vec<f64>,
 }
 
 fn first_build() -> u64 {
@@ -150,8 +154,8 @@ impl Integrator {
     /// The state to save between steps.
     pub fn state(&self) -> IntegratorState {
         let carried = self.scheme.params.integrator == IntegratorKind::Pec && self.rates_valid;
-        let rates = if carried { self.rates.clone() } else { Vec::new() };
-        IntegratorState { t: self.t, step: self.step, neighbours: self.nl.state(), sorted_at: self.sorted_at, rates }
+        let (rates, sound) = if carried { (self.rates.clone(), self.sound.clone()) } else { (Vec::new(), Vec::new()) };
+        IntegratorState { t: self.t, step: self.step, neighbours: self.nl.state(), sorted_at: self.sorted_at, rates, sound }
     }
 
     /// An integrator that continues from `s` with particles `p` exactly as the
@@ -164,6 +168,7 @@ impl Integrator {
         integ.step = s.step;
         if s.rates.len() == p.n_fluid {
             integ.rates.copy_from_slice(&s.rates);
+            integ.sound.clone_from(&s.sound);
             integ.rates_valid = true;
         }
         // the Adami transposition is keyed on the build count: redo it from the
@@ -209,17 +214,13 @@ impl Integrator {
         self.rates_valid = false;
     }
 
-    /// The predictor's rates and the time step from them: rate(φ^n) with "epec"
-    /// (one evaluation here), the carried rate(φ^{n−½}) with "pec" (an evaluation
-    /// only when none is carried), whose Δt takes the sound speeds of φ^n.
+    /// The predictor's rates and the time step from them and their evaluation's
+    /// sound speeds: rate(φ^n) with "epec" (one evaluation here), the carried
+    /// rate(φ^{n−½}) with "pec" (an evaluation only when none is carried).
     fn predictor_rates(&mut self, p: &mut Particles, params: &SolverParams) -> TimeStep {
-        if params.integrator == IntegratorKind::Pec {
-            if !self.rates_valid {
-                self.eval(p, params);
-            }
-            return time_step(p, &self.rates, &[], params);
+        if params.integrator != IntegratorKind::Pec || !self.rates_valid {
+            self.eval(p, params);
         }
-        self.eval(p, params);
         time_step(p, &self.rates, &self.sound, params)
     }
 
@@ -270,6 +271,11 @@ impl Integrator {
             self.rate_scratch.clear();
             self.rate_scratch.extend(self.cell_order.order.iter().map(|&o| self.rates[o as usize]));
             self.rates.copy_from_slice(&self.rate_scratch);
+            if !self.sound.is_empty() {
+                self.scratch.clear();
+                self.scratch.extend(self.cell_order.order.iter().map(|&o| self.sound[o as usize]));
+                self.sound.copy_from_slice(&self.scratch);
+            }
         }
         self.nl.build(p);
         self.sorted_at = self.nl.builds;
