@@ -23,6 +23,7 @@ use crate::physics::eos::tait_pressure;
 use crate::physics::shepard::density_filter;
 use crate::physics::surface_tension::{InterfaceFields, Pairs};
 use crate::scheme::Scheme;
+use crate::symmetric_pass::PairBuffer;
 use crate::rates::{concentration_norms, evaluate_with, needs_kernel_values, needs_pair_kernel, particle_fields, AuxFields, Rate};
 use crate::timestep::{time_step, TimeStep};
 use rayon::prelude::*;
@@ -80,6 +81,7 @@ pub struct Integrator {
     rate_scratch: Vec<Rate>,
     /// Rate evaluations by this integrator (not saved in checkpoints).
     pub evaluations: u64,
+    pair_buffer: PairBuffer,
     /// Dummy-particle states of the Adami wall model (empty for the repulsive one).
     pub walls: GeneralizedWalls,
     /// Colour, normal and curvature fields (surface tension; empty when σ = 0).
@@ -130,6 +132,7 @@ impl Integrator {
             rates_valid: false,
             rate_scratch: Vec::with_capacity(n),
             evaluations: 0,
+            pair_buffer: PairBuffer::default(),
             walls,
             interface: InterfaceFields::default(),
             conc_norm: Vec::new(),
@@ -201,7 +204,7 @@ impl Integrator {
         if self.scheme.params != *params {
             self.scheme = Scheme::resolve(params);
         }
-        evaluate_with(&pairs, &aux, &self.scheme, &mut self.rates);
+        evaluate_with(&pairs, &aux, &self.scheme, &mut self.pair_buffer, &mut self.rates);
         self.rates_valid = true;
         self.evaluations += 1;
     }
@@ -363,7 +366,7 @@ impl Integrator {
     pub fn heap_bytes(&self) -> usize {
         use crate::memory::{vec_bytes, HeapBytes};
         let saved = [&self.x0, &self.z0, &self.vx0, &self.vz0, &self.rho0, &self.conc0, &self.scratch, &self.conc_norm, &self.sound, &self.volume];
-        saved.iter().map(|v| vec_bytes(v)).sum::<usize>() + vec_bytes(&self.rates) + self.nl.heap_bytes() + self.walls.heap_bytes() + self.interface.heap_bytes() + self.kernel.heap_bytes()
+        saved.iter().map(|v| vec_bytes(v)).sum::<usize>() + vec_bytes(&self.rates) + self.nl.heap_bytes() + self.walls.heap_bytes() + self.interface.heap_bytes() + self.kernel.heap_bytes() + self.pair_buffer.heap_bytes()
     }
 
     /// The fluid particle whose CFL or force limit is the smallest at the last evaluation.

@@ -18,6 +18,7 @@ use crate::physics::pair::{Fields, Own, PairCore, PairTerm, Sums, WallTerm};
 use crate::physics::riemann_wall::MirrorWalls;
 use crate::physics::surface_tension::{InterfaceFields, Pairs};
 use crate::scheme::{Core, Scheme, Walls};
+use crate::symmetric_pass::{self, PairBuffer};
 use rayon::prelude::*;
 
 /// Rates of one fluid particle.
@@ -133,14 +134,23 @@ pub fn needs_pair_kernel(params: &SolverParams) -> bool {
 /// Evaluate all rates given the auxiliary fields of this state, with the terms of
 /// `scheme`: one fused gather pass, generic over the pair core and the wall model
 /// so that the choice is made once per evaluation, not per pair.
-pub fn evaluate_with(pairs: &Pairs, aux: &AuxFields, scheme: &Scheme, out: &mut Vec<Rate>) {
+pub fn evaluate_with(pairs: &Pairs, aux: &AuxFields, scheme: &Scheme, buf: &mut PairBuffer, out: &mut Vec<Rate>) {
     let Pairs { p, nl, volume, .. } = *pairs;
     let fields = Fields { p, volume, sound: aux.sound, conc_norm: aux.conc_norm, interface: aux.interface };
-    let pass = Pass { nl, fields, scheme };
     out.resize(p.n_fluid, Rate::default());
     let params = &scheme.params;
     let adami = AdamiWalls { params, states: aux.walls };
     let mirror = MirrorWalls { params };
+    if let (Core::Paper(c), true) = (&scheme.core, symmetric_pass::applies(scheme)) {
+        // each pair's symmetric part once (bit-identical to the pair loop below)
+        match &scheme.walls {
+            Walls::Repulsive(w) => symmetric_pass::run(nl, &fields, scheme, c, w, buf, out),
+            Walls::Adami => symmetric_pass::run(nl, &fields, scheme, c, &adami, buf, out),
+            Walls::Mirror => symmetric_pass::run(nl, &fields, scheme, c, &mirror, buf, out),
+        }
+        return;
+    }
+    let pass = Pass { nl, fields, scheme };
     match (&scheme.core, &scheme.walls) {
         (Core::Paper(c), Walls::Repulsive(w)) => pass.run(c, w, out),
         (Core::Paper(c), Walls::Adami) => pass.run(c, &adami, out),
@@ -184,7 +194,7 @@ impl Pass<'_> {
 
 /// The body terms (CSF (20), the solute's compression, gravity) and the rates.
 #[inline(always)]
-fn finish(scheme: &Scheme, fields: &Fields, own: &Own, mut s: Sums) -> Rate {
+pub(crate) fn finish(scheme: &Scheme, fields: &Fields, own: &Own, mut s: Sums) -> Rate {
     if let (Some(csf), Some(f)) = (&scheme.csf, fields.interface) {
         let (sx, sz) = csf.acceleration(f, own.i, own.rho);
         s.ax += sx;
@@ -201,5 +211,63 @@ fn finish(scheme: &Scheme, fields: &Fields, own: &Own, mut s: Sums) -> Rate {
         visc_speed: s.visc_speed,
         xsph_vx: scheme.params.xsph * s.xsph_vx,
         xsph_vz: scheme.params.xsph * s.xsph_vz,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::{build, parse_case};
+    use crate::integrator::Integrator;
+
+    /// The rates of the still-water tank (two phases, Δx = 0.05 m) with stirred
+    /// velocities and disturbed densities, by the symmetric pass and by the pair loop.
+    fn both_passes(sets: &[&str]) -> (Vec<Rate>, Vec<Rate>) {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/verification/cases/still_water.toml");
+        let mut all = vec!["numerics.dx=0.05".to_string()];
+        all.extend(sets.iter().map(|s| s.to_string()));
+        let case = parse_case(&std::fs::read_to_string(path).unwrap(), "still_water.toml", &all).unwrap();
+        let s = build(&case, "still_water.toml").unwrap();
+        let (mut p, params) = (s.particles, s.params);
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for i in 0..p.n_fluid {
+            (p.vx[i], p.vz[i]) = (0.3 * next(), 0.3 * next());
+            p.rho[i] *= 1.0 + 0.01 * next();
+        }
+        let mut integ = Integrator::new(&p, &params);
+        integ.eval(&mut p, &params);
+        let symmetric = integ.rates.clone();
+        let scheme = Scheme::resolve(&params);
+        assert!(symmetric_pass::applies(&scheme));
+        let pairs = Pairs { p: &p, nl: &integ.nl, kernel: &integ.kernel, volume: &integ.volume };
+        let fields = Fields { p: &p, volume: &integ.volume, sound: &integ.sound, conc_norm: &integ.conc_norm, interface: Some(&integ.interface) };
+        let pass = Pass { nl: pairs.nl, fields, scheme: &scheme };
+        let mut looped = vec![Rate::default(); p.n_fluid];
+        let adami = AdamiWalls { params: &params, states: &integ.walls };
+        match (&scheme.core, &scheme.walls) {
+            (Core::Paper(c), Walls::Repulsive(w)) => pass.run(c, w, &mut looped),
+            (Core::Paper(c), Walls::Adami) => pass.run(c, &adami, &mut looped),
+            _ => unreachable!("the paper's core"),
+        }
+        (symmetric, looped)
+    }
+
+    #[test]
+    fn symmetric_pass_gives_the_pair_loops_rates_bit_for_bit() {
+        let bits = |r: &[Rate]| r.iter().map(|r| [r.ax, r.az, r.drho, r.dconc, r.visc_speed, r.xsph_vx, r.xsph_vz].map(f64::to_bits)).collect::<Vec<_>>();
+        for sets in [
+            &[][..],
+            &["numerics.alpha=0.1", "numerics.background_pressure=100"],
+            &["numerics.viscosity=printed", "numerics.continuity=mass"],
+            &["numerics.wall_model=adami", "numerics.lattice=square"],
+        ] {
+            let (a, b) = both_passes(sets);
+            assert!(a.iter().any(|r| r.ax != 0.0 && r.drho != 0.0), "{sets:?}: something happens");
+            assert_eq!(bits(&a), bits(&b), "{sets:?}");
+        }
     }
 }

@@ -40,6 +40,21 @@ mod tests {
             assert!(nl.walls(i).iter().all(|&j| (j as usize) >= p.n_fluid));
             assert_eq!(nf + nl.walls(i).len(), bf.len());
         }
+        // every fluid pair (i, j), j < i, knows where (j, i) is
+        let (items, owners, mirrors) = (nl.items(), nl.owners(), nl.mirrors());
+        let mut mirrored = 0;
+        for k in 0..items.len() {
+            let (i, j) = (owners[k], items[k]);
+            if (j as usize) < p.n_fluid && j < i {
+                let m = mirrors[k] as usize;
+                assert_eq!((owners[m], items[m]), (j, i), "entry {k}");
+                mirrored += 1;
+            } else {
+                assert_eq!(mirrors[k], crate::neighbours::NO_MIRROR, "entry {k}");
+            }
+        }
+        let fluid: usize = (0..p.n_fluid).map(|i| nl.fluid(i).len()).sum();
+        assert_eq!(2 * mirrored, fluid, "half the fluid entries are mirrors");
     }
 
     #[test]

@@ -44,6 +44,9 @@ pub struct CellList {
     /// `start[c]..start[c+1]` indexes `items` for cell c.
     start: Vec<u32>,
     items: Vec<u32>,
+    /// The points' coordinates in `items` order (a query streams through them).
+    item_x: Vec<f64>,
+    item_z: Vec<f64>,
     cell_of: Vec<u32>,
     fill: Vec<u32>,
 }
@@ -51,7 +54,7 @@ pub struct CellList {
 impl crate::memory::HeapBytes for CellList {
     fn heap_bytes(&self) -> usize {
         use crate::memory::vec_bytes;
-        vec_bytes(&self.start) + vec_bytes(&self.items) + vec_bytes(&self.cell_of) + vec_bytes(&self.fill)
+        vec_bytes(&self.start) + vec_bytes(&self.items) + vec_bytes(&self.item_x) + vec_bytes(&self.item_z) + vec_bytes(&self.cell_of) + vec_bytes(&self.fill)
     }
 }
 
@@ -97,6 +100,10 @@ impl CellList {
             self.items[self.fill[c] as usize] = i as u32;
             self.fill[c] += 1;
         }
+        self.item_x.clear();
+        self.item_x.extend(self.items.iter().map(|&i| x[i as usize]));
+        self.item_z.clear();
+        self.item_z.extend(self.items.iter().map(|&i| z[i as usize]));
     }
 
     #[inline(always)]
@@ -113,22 +120,24 @@ impl CellList {
     }
 
     /// Call `f(j)` for every point j with |r − r_j|² < r2 (including the query point
-    /// itself if it is in the set). `r2` must not exceed size².
+    /// itself if it is in the set), cell by cell of the 3×3 block, each cell's points
+    /// in `items` order. `r2` must not exceed size². The points are those of the
+    /// last [`Self::build`].
     #[inline]
-    pub fn neighbours_of(&self, xq: f64, zq: f64, x: &[f64], z: &[f64], r2: f64, mut f: impl FnMut(u32)) {
+    pub fn neighbours_of(&self, xq: f64, zq: f64, r2: f64, mut f: impl FnMut(u32)) {
         debug_assert!(r2 <= self.size * self.size * (1.0 + 1e-12));
         let (cx, cz) = self.cell_coords(xq, zq);
         let (x_lo, x_hi) = (cx.saturating_sub(1), (cx + 1).min(self.nx - 1));
         let (z_lo, z_hi) = (cz.saturating_sub(1), (cz + 1).min(self.nz - 1));
         for kz in z_lo..=z_hi {
-            for kx in x_lo..=x_hi {
-                let c = kz * self.nx + kx;
-                for &j in &self.items[self.start[c] as usize..self.start[c + 1] as usize] {
-                    let dx = xq - x[j as usize];
-                    let dz = zq - z[j as usize];
-                    if dx * dx + dz * dz < r2 {
-                        f(j);
-                    }
+            // the row's cells x_lo..=x_hi are adjacent in `items`
+            let from = self.start[kz * self.nx + x_lo] as usize;
+            let to = self.start[kz * self.nx + x_hi + 1] as usize;
+            for k in from..to {
+                let dx = xq - self.item_x[k];
+                let dz = zq - self.item_z[k];
+                if dx * dx + dz * dz < r2 {
+                    f(self.items[k]);
                 }
             }
         }
@@ -146,7 +155,7 @@ mod tests {
         assert!(c.nx * c.nz <= CELLS_PER_POINT * x.len() + MIN_CELLS);
         for i in 0..x.len() {
             let mut got = Vec::new();
-            c.neighbours_of(x[i], z[i], x, z, r * r, |j| got.push(j));
+            c.neighbours_of(x[i], z[i], r * r, |j| got.push(j));
             got.sort_unstable();
             let want: Vec<u32> = (0..x.len() as u32)
                 .filter(|&j| (x[i] - x[j as usize]).powi(2) + (z[i] - z[j as usize]).powi(2) < r * r)

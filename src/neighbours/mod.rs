@@ -42,6 +42,9 @@ pub struct NeighbourState {
 /// built its lists in two tasks of 2048 and 163 particles).
 pub const BUILD_CHUNK: usize = 256;
 
+/// [`NeighbourList::mirrors`] of an entry that has none.
+pub const NO_MIRROR: u32 = u32::MAX;
+
 /// Per-fluid-particle neighbour lists, stored contiguously (compressed rows):
 /// the list of fluid particle i is `items[start[i]..start[i+1]]`, its fluid part
 /// ending at `fluid_end[i]`.
@@ -52,6 +55,10 @@ pub struct NeighbourList {
     items: Vec<u32>,
     /// The fluid particle whose list holds each entry of `items`.
     owner: Vec<u32>,
+    /// Per entry (i, j) of a fluid neighbour j < i: the index of the entry (j, i)
+    /// in j's list; [`NO_MIRROR`] for every other entry.
+    mirror: Vec<u32>,
+    cursor: Vec<u32>,
     /// Search radius used [m].
     pub radius: f64,
     /// Skin [m] = radius − interaction range.
@@ -85,7 +92,7 @@ impl NeighbourList {
             lens.clear();
             for i in c * BUILD_CHUNK..((c + 1) * BUILD_CHUNK).min(n) {
                 let first = items.len();
-                cells.neighbours_of(p.x[i], p.z[i], &p.x, &p.z, r2, |j| {
+                cells.neighbours_of(p.x[i], p.z[i], r2, |j| {
                     if j as usize != i {
                         items.push(j);
                     }
@@ -110,11 +117,36 @@ impl NeighbourList {
             }
             self.items.extend_from_slice(items);
         }
+        self.build_mirrors(n);
         self.x_ref.clear();
         self.x_ref.extend_from_slice(&p.x[..n]);
         self.z_ref.clear();
         self.z_ref.extend_from_slice(&p.z[..n]);
         self.builds += 1;
+    }
+
+    /// [`Self::mirror`] of every entry, by one pass over the lists: they are
+    /// symmetric (j is in i's list exactly when i is in j's, the test
+    /// |r_i − r_j|² < radius² being exact under the swap) and each fluid part
+    /// ascending, so visiting the rows j = 0, 1, … in turn meets the entries (j, i),
+    /// j < i, in the order in which i's list holds (i, j).
+    fn build_mirrors(&mut self, n: usize) {
+        self.mirror.clear();
+        self.mirror.resize(self.items.len(), NO_MIRROR);
+        // next unfilled entry (i, j < i) of each row
+        self.cursor.clear();
+        self.cursor.extend_from_slice(&self.start[..n]);
+        for j in 0..n {
+            for k in self.start[j]..self.fluid_end[j] {
+                let i = self.items[k as usize] as usize;
+                if i > j {
+                    let c = &mut self.cursor[i];
+                    debug_assert_eq!(self.items[*c as usize] as usize, j, "neighbour lists are symmetric");
+                    self.mirror[*c as usize] = k;
+                    *c += 1;
+                }
+            }
+        }
     }
 
     /// The state to save (see [`NeighbourState`]).
@@ -188,6 +220,11 @@ impl NeighbourList {
     pub fn owners(&self) -> &[u32] {
         &self.owner
     }
+    /// Per entry of [`Self::items`]: for (i, j) with j a fluid neighbour below i,
+    /// the index of (j, i); [`NO_MIRROR`] otherwise.
+    pub fn mirrors(&self) -> &[u32] {
+        &self.mirror
+    }
     /// Number of fluid particles the lists are for.
     pub fn len(&self) -> usize {
         self.fluid_end.len()
@@ -207,6 +244,6 @@ impl NeighbourList {
 impl HeapBytes for NeighbourList {
     fn heap_bytes(&self) -> usize {
         let chunks: usize = self.chunks.iter().map(|(a, b)| vec_bytes(a) + vec_bytes(b)).sum();
-        vec_bytes(&self.start) + vec_bytes(&self.fluid_end) + vec_bytes(&self.items) + vec_bytes(&self.owner) + vec_bytes(&self.x_ref) + vec_bytes(&self.z_ref) + self.cells.heap_bytes() + chunks + vec_bytes(&self.chunks)
+        vec_bytes(&self.start) + vec_bytes(&self.fluid_end) + vec_bytes(&self.items) + vec_bytes(&self.owner) + vec_bytes(&self.mirror) + vec_bytes(&self.cursor) + vec_bytes(&self.x_ref) + vec_bytes(&self.z_ref) + self.cells.heap_bytes() + chunks + vec_bytes(&self.chunks)
     }
 }

@@ -26,14 +26,30 @@ impl PaperPair {
     }
 }
 
-impl PairCore for PaperPair {
+impl PaperPair {
+    /// The pair's continuity term (5) [kg/(m³ s)] (not symmetric in i and j).
     #[inline(always)]
-    fn bracket(&self, i: &Own, j: &Pair, f: &Fields, s: &mut Sums) -> f64 {
-        s.drho += continuity_term(self.continuity, j.m, i.rho, j.rho, j.v_dot_grad);
+    pub fn density_rate(&self, i: &Own, j: &Pair) -> f64 {
+        continuity_term(self.continuity, j.m, i.rho, j.rho, j.v_dot_grad)
+    }
+
+    /// The bracket B_ij of (6) [Pa/(kg/m³)²]: bit for bit B_ji, every operation
+    /// in it commutative under the swap (sums and products of two factors, 16·x
+    /// exact), so `crate::symmetric_pass` computes it once per pair.
+    #[inline(always)]
+    pub fn symmetric_bracket(&self, i: &Own, j: &Pair, f: &Fields) -> f64 {
         let (ki, kj) = (&self.phases[i.phase], &self.phases[j.phase]);
         let pair = ViscousPair { nu_i: ki.nu, nu_j: kj.nu, rho_i: i.rho, rho_j: j.rho, v_dot_r: j.v_dot_r, r2: j.r2 };
         let pb = self.background_pressure;
         paper_bracket(&self.bracket, i.p + pb, j.p + pb, j.same, &pair, || 0.5 * (i.c + f.sound(j.j, j.rho, kj)))
+    }
+}
+
+impl PairCore for PaperPair {
+    #[inline(always)]
+    fn bracket(&self, i: &Own, j: &Pair, f: &Fields, s: &mut Sums) -> f64 {
+        s.drho += self.density_rate(i, j);
+        self.symmetric_bracket(i, j, f)
     }
 
     fn describe(&self) -> String {
