@@ -2,9 +2,9 @@
 //! and reading one back; `frame_writer` writes the series.
 
 pub use super::columns::ExtraColumn;
+use super::float_text::push_exp;
 use crate::error::{Result, SphError};
 use crate::particles::Particles;
-use std::fmt::Write;
 use std::path::Path;
 
 /// CSV header: every column with its unit.
@@ -28,9 +28,16 @@ pub fn frame_csv_with(p: &Particles, extra: &[ExtraColumn]) -> String {
     }
     s.push('\n');
     for i in 0..p.len() {
-        let _ = write!(s, "{:e},{:e},{:e},{:e},{:e},{:e},{},{:e}", p.x[i], p.z[i], p.vx[i], p.vz[i], p.rho[i], p.p[i], p.phase[i].name(), p.conc[i]);
+        for v in [p.x[i], p.z[i], p.vx[i], p.vz[i], p.rho[i], p.p[i]] {
+            push_exp(&mut s, v);
+            s.push(',');
+        }
+        s.push_str(p.phase[i].name());
+        s.push(',');
+        push_exp(&mut s, p.conc[i]);
         for c in extra {
-            let _ = write!(s, ",{:e}", c.at(i));
+            s.push(',');
+            push_exp(&mut s, c.at(i));
         }
         s.push('\n');
     }

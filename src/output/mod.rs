@@ -7,6 +7,7 @@
 pub mod atomic;
 pub mod checkpoint;
 pub mod columns;
+pub mod float_text;
 pub mod frame_writer;
 pub mod frames;
 pub mod run_summary;

@@ -1,8 +1,23 @@
 //! VTK XML UnstructuredGrid (`.vtu`, ASCII, version 1.0) of particles as vertex
 //! cells, and the ParaView `.pvd` collection that makes a time series of them.
 
+use super::float_text::push_exp;
 use crate::particles::Particles;
 use std::fmt::Write;
+
+/// `{:e}`-style text of v and a newline.
+fn value_line(s: &mut String, v: f64) {
+    push_exp(s, v);
+    s.push('\n');
+}
+
+/// A 3-vector (a, b, 0) as one line.
+fn pair_line(s: &mut String, a: f64, b: f64) {
+    push_exp(s, a);
+    s.push(' ');
+    push_exp(s, b);
+    s.push_str(" 0\n");
+}
 
 /// One `.vtu` document for all particles (fluid and wall). Point data: velocity
 /// [m/s], density [kg/m³], pressure [Pa], phase (0 water, 1 air, 2 wall),
@@ -15,15 +30,15 @@ pub fn vtu_document(p: &Particles, extra: &[super::columns::ExtraColumn]) -> Str
     s.push_str("<PointData Scalars=\"pressure\" Vectors=\"velocity\">\n");
     s.push_str("<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n");
     for i in 0..n {
-        let _ = writeln!(s, "{:e} {:e} 0", p.vx[i], p.vz[i]);
+        pair_line(&mut s, p.vx[i], p.vz[i]);
     }
     s.push_str("</DataArray>\n<DataArray type=\"Float64\" Name=\"density\" format=\"ascii\">\n");
     for i in 0..n {
-        let _ = writeln!(s, "{:e}", p.rho[i]);
+        value_line(&mut s, p.rho[i]);
     }
     s.push_str("</DataArray>\n<DataArray type=\"Float64\" Name=\"pressure\" format=\"ascii\">\n");
     for i in 0..n {
-        let _ = writeln!(s, "{:e}", p.p[i]);
+        value_line(&mut s, p.p[i]);
     }
     s.push_str("</DataArray>\n<DataArray type=\"Int32\" Name=\"phase\" format=\"ascii\">\n");
     for i in 0..n {
@@ -31,17 +46,17 @@ pub fn vtu_document(p: &Particles, extra: &[super::columns::ExtraColumn]) -> Str
     }
     s.push_str("</DataArray>\n<DataArray type=\"Float64\" Name=\"concentration\" format=\"ascii\">\n");
     for i in 0..n {
-        let _ = writeln!(s, "{:e}", p.conc[i]);
+        value_line(&mut s, p.conc[i]);
     }
     for c in extra {
         let _ = writeln!(s, "</DataArray>\n<DataArray type=\"Float64\" Name=\"{}\" format=\"ascii\">", c.name);
         for i in 0..n {
-            let _ = writeln!(s, "{:e}", c.at(i));
+            value_line(&mut s, c.at(i));
         }
     }
     s.push_str("</DataArray>\n</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
     for i in 0..n {
-        let _ = writeln!(s, "{:e} {:e} 0", p.x[i], p.z[i]);
+        pair_line(&mut s, p.x[i], p.z[i]);
     }
     s.push_str("</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
     for i in 0..n {
