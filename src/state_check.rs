@@ -3,10 +3,12 @@
 
 use crate::case::schema::Domain;
 use crate::particles::Particles;
+use rayon::prelude::*;
 
-/// The first fluid particle whose state is not finite or lies outside the domain.
+/// The first fluid particle (lowest index, on any thread count) whose state is
+/// not finite or lies outside the domain.
 pub fn check_state(p: &Particles, d: &Domain) -> Option<(usize, String)> {
-    (0..p.n_fluid).find_map(|i| {
+    (0..p.n_fluid).into_par_iter().find_map_first(|i| {
         let vals = [p.x[i], p.z[i], p.vx[i], p.vz[i], p.rho[i], p.p[i], p.conc[i]];
         if vals.iter().any(|v| !v.is_finite()) {
             return Some((i, format!("non-finite state (x, z, vx, vz, rho, p, C) = {vals:?}")));
