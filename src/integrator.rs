@@ -8,8 +8,10 @@
 //! Two rate evaluations per step (`numerics.integrator = "epec"`, default), or
 //! one (`"pec"`, PySPH's `PECIntegrator`): the predictor then takes the previous
 //! step's rate(φ^{n−½}), kept across steps (and in checkpoints). Δt comes from
-//! the predictor's rates and their evaluation's sound speeds ([`crate::timestep`]). The per-phase density filter (`numerics.shepard_form`:
-//! the Shepard filter or its volume-conserving form) runs at the start of every
+//! the predictor's rates and their evaluation's sound speeds (those of φ^n where
+//! the evaluation computes none; [`crate::timestep`]). The per-phase density
+//! filter (`numerics.shepard_form`: the Shepard filter or its volume-conserving
+//! form) runs at the start of every
 //! N-th step. Every [`REORDER_BUILDS`] neighbour-list rebuilds the fluid
 //! particles are re-sorted by cell (deterministically) so that neighbours stay
 //! near in memory. All buffers are sized once; a step does not allocate.
@@ -116,7 +118,9 @@ pub struct Integrator {
 
 impl Integrator {
     pub fn new(p: &Particles, params: &SolverParams) -> Self {
+        let scheme = Scheme::resolve(params);
         let mut nl = NeighbourList::new(2.0 * params.h, SKIN_FRACTION * params.h);
+        nl.set_mirrored(crate::symmetric_pass::applies(&scheme));
         nl.build(p);
         let n = p.n_fluid;
         let mut walls = GeneralizedWalls::default();
@@ -139,7 +143,7 @@ impl Integrator {
             sound: Vec::new(),
             volume: Vec::new(),
             kernel: PairKernel::default(),
-            scheme: Scheme::resolve(params),
+            scheme,
             reorder_builds: REORDER_BUILDS,
             cell_order: CellOrder::default(),
             sorted_at: 1,
@@ -186,6 +190,10 @@ impl Integrator {
     /// Evaluate rates at the current state (refreshing pressures, lists and, with
     /// the Adami wall model, the dummy-particle pressures, before the force pass).
     pub fn eval(&mut self, p: &mut Particles, params: &SolverParams) {
+        if self.scheme.params != *params {
+            self.scheme = Scheme::resolve(params);
+            self.nl.set_mirrored(crate::symmetric_pass::applies(&self.scheme));
+        }
         self.nl.update(p);
         particle_fields(p, params, &mut self.volume, &mut self.sound);
         if params.wall_model == WallModel::Adami {
@@ -201,9 +209,6 @@ impl Integrator {
         }
         concentration_norms(&pairs, params, &mut self.conc_norm);
         let aux = AuxFields { walls: &self.walls, interface: Some(&self.interface), conc_norm: &self.conc_norm, sound: &self.sound };
-        if self.scheme.params != *params {
-            self.scheme = Scheme::resolve(params);
-        }
         evaluate_with(&pairs, &aux, &self.scheme, &mut self.pair_buffer, &mut self.rates);
         self.rates_valid = true;
         self.evaluations += 1;

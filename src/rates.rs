@@ -141,7 +141,7 @@ pub fn evaluate_with(pairs: &Pairs, aux: &AuxFields, scheme: &Scheme, buf: &mut 
     let params = &scheme.params;
     let adami = AdamiWalls { params, states: aux.walls };
     let mirror = MirrorWalls { params };
-    if let (Core::Paper(c), true) = (&scheme.core, symmetric_pass::applies(scheme)) {
+    if let (Core::Paper(c), true) = (&scheme.core, symmetric_pass::applies(scheme) && nl.has_mirrors()) {
         // each pair's symmetric part once (bit-identical to the pair loop below)
         match &scheme.walls {
             Walls::Repulsive(w) => symmetric_pass::run(nl, &fields, scheme, c, w, buf, out),
@@ -242,7 +242,7 @@ mod tests {
         integ.eval(&mut p, &params);
         let symmetric = integ.rates.clone();
         let scheme = Scheme::resolve(&params);
-        assert!(symmetric_pass::applies(&scheme));
+        assert!(symmetric_pass::applies(&scheme) && integ.nl.has_mirrors(), "the symmetric pass ran");
         let pairs = Pairs { p: &p, nl: &integ.nl, kernel: &integ.kernel, volume: &integ.volume };
         let fields = Fields { p: &p, volume: &integ.volume, sound: &integ.sound, conc_norm: &integ.conc_norm, interface: Some(&integ.interface) };
         let pass = Pass { nl: pairs.nl, fields, scheme: &scheme };

@@ -31,6 +31,7 @@ mod tests {
 
     fn check(p: &Particles, range: f64, skin: f64) {
         let mut nl = NeighbourList::new(range, skin);
+        nl.set_mirrored(true);
         nl.build(p);
         for i in 0..p.n_fluid {
             let bf = neighbours(i, &p.x, &p.z, range + skin);

@@ -59,6 +59,9 @@ pub struct NeighbourList {
     /// in j's list; [`NO_MIRROR`] for every other entry.
     mirror: Vec<u32>,
     cursor: Vec<u32>,
+    /// Whether builds fill [`Self::mirrors`] (only the symmetric force pass reads
+    /// them; [`Self::set_mirrored`]).
+    mirrored: bool,
     /// Search radius used [m].
     pub radius: f64,
     /// Skin [m] = radius − interaction range.
@@ -117,7 +120,11 @@ impl NeighbourList {
             }
             self.items.extend_from_slice(items);
         }
-        self.build_mirrors(n);
+        if self.mirrored {
+            self.build_mirrors(n);
+        } else {
+            self.mirror.clear();
+        }
         self.x_ref.clear();
         self.x_ref.extend_from_slice(&p.x[..n]);
         self.z_ref.clear();
@@ -224,6 +231,22 @@ impl NeighbourList {
     /// the index of (j, i); [`NO_MIRROR`] otherwise.
     pub fn mirrors(&self) -> &[u32] {
         &self.mirror
+    }
+    /// Whether [`Self::mirrors`] holds the present lists' mirrors.
+    pub fn has_mirrors(&self) -> bool {
+        self.mirrored && self.mirror.len() == self.items.len()
+    }
+    /// Fill [`Self::mirrors`] at every build from now on (and now, for the present
+    /// lists), or stop filling them.
+    pub fn set_mirrored(&mut self, on: bool) {
+        if on && !self.mirrored && !self.fluid_end.is_empty() {
+            self.mirrored = true;
+            self.build_mirrors(self.fluid_end.len());
+        }
+        self.mirrored = on;
+        if !on {
+            self.mirror.clear();
+        }
     }
     /// Number of fluid particles the lists are for.
     pub fn len(&self) -> usize {
