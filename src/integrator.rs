@@ -19,7 +19,7 @@
 use crate::neighbours::reorder::CellOrder;
 use crate::neighbours::{NeighbourList, NeighbourState, PairKernel};
 use crate::params::{IntegratorKind, SolverParams, WallModel};
-use crate::particles::{Particles, ReorderScratch};
+use crate::particles::{permute, Particles, ReorderScratch};
 use crate::physics::generalized_wall::GeneralizedWalls;
 use crate::physics::eos::tait_pressure;
 use crate::physics::shepard::density_filter;
@@ -276,13 +276,10 @@ impl Integrator {
         p.reorder_fluid(&self.cell_order.order, &mut self.reorder_scratch);
         if self.rates_valid {
             // the carried rates follow their particles
-            self.rate_scratch.clear();
-            self.rate_scratch.extend(self.cell_order.order.iter().map(|&o| self.rates[o as usize]));
-            self.rates.copy_from_slice(&self.rate_scratch);
+            let order = &self.cell_order.order;
+            permute(&mut self.rates, order, &mut self.rate_scratch);
             if !self.sound.is_empty() {
-                self.scratch.clear();
-                self.scratch.extend(self.cell_order.order.iter().map(|&o| self.sound[o as usize]));
-                self.sound.copy_from_slice(&self.scratch);
+                permute(&mut self.sound, order, &mut self.scratch);
             }
         }
         self.nl.build(p);

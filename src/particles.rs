@@ -41,6 +41,14 @@ pub struct ReorderScratch {
     id: Vec<u32>,
 }
 
+/// Put `v[..order.len()]` in the order `order` (position k takes the value now at
+/// `order[k]`), through the reused storage `tmp`.
+pub fn permute<T: Copy>(v: &mut [T], order: &[u32], tmp: &mut Vec<T>) {
+    tmp.clear();
+    tmp.extend(order.iter().map(|&o| v[o as usize]));
+    v[..order.len()].copy_from_slice(tmp);
+}
+
 /// Structure of arrays. All vectors have length `len()`. Serialisable as a whole
 /// (checkpoints store every field, so a field added here is saved and restored
 /// without further code).
@@ -132,11 +140,6 @@ impl Particles {
     pub fn reorder_fluid(&mut self, order: &[u32], scratch: &mut ReorderScratch) {
         let n = self.n_fluid;
         assert_eq!(order.len(), n);
-        fn permute<T: Copy>(v: &mut [T], order: &[u32], tmp: &mut Vec<T>) {
-            tmp.clear();
-            tmp.extend(order.iter().map(|&o| v[o as usize]));
-            v[..order.len()].copy_from_slice(tmp);
-        }
         for v in [&mut self.x, &mut self.z, &mut self.vx, &mut self.vz, &mut self.rho, &mut self.p, &mut self.mass, &mut self.conc, &mut self.nx, &mut self.nz] {
             permute(v, order, &mut scratch.f);
         }

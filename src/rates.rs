@@ -141,7 +141,7 @@ pub fn evaluate_with(pairs: &Pairs, aux: &AuxFields, scheme: &Scheme, buf: &mut 
     let params = &scheme.params;
     let adami = AdamiWalls { params, states: aux.walls };
     let mirror = MirrorWalls { params };
-    if let (Core::Paper(c), true) = (&scheme.core, symmetric_pass::applies(scheme) && nl.has_mirrors()) {
+    if let Some(c) = symmetric_pass::core(scheme).filter(|_| nl.has_mirrors()) {
         // each pair's symmetric part once (bit-identical to the pair loop below)
         match &scheme.walls {
             Walls::Repulsive(w) => symmetric_pass::run(nl, &fields, scheme, c, w, buf, out),
@@ -183,8 +183,7 @@ impl Pass<'_> {
                 scheme.terms.add(&own, &pair, fields, &mut s);
                 s.ax -= pair.m * bracket * pair.gx;
                 s.az -= pair.m * bracket * pair.gz;
-                let speed = scheme.params.h * pair.v_dot_r.abs() / (pair.r2 + scheme.eta2);
-                s.visc_speed = s.visc_speed.max(if pair.inside() { speed } else { 0.0 });
+                s.visc_speed = s.visc_speed.max(pair.cfl_speed(scheme.params.h, scheme.eta2));
             }
             walls.add(&own, nl.walls(i), fields, &mut s);
             *rate = finish(scheme, fields, &own, s);

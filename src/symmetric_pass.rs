@@ -44,10 +44,19 @@ impl PairBuffer {
     }
 }
 
-/// Whether `scheme` can run this pass: the paper's core and no optional pair term.
-pub fn applies(scheme: &Scheme) -> bool {
+/// The paper's pair core of `scheme` when the scheme can run this pass (no
+/// optional pair term); None otherwise.
+pub fn core(scheme: &Scheme) -> Option<&PaperPair> {
     let (delta, solute, xsph, stress) = &scheme.terms;
-    matches!(scheme.core, crate::scheme::Core::Paper(_)) && delta.is_none() && solute.is_none() && xsph.is_none() && stress.is_none()
+    match &scheme.core {
+        crate::scheme::Core::Paper(c) if delta.is_none() && solute.is_none() && xsph.is_none() && stress.is_none() => Some(c),
+        _ => None,
+    }
+}
+
+/// Whether `scheme` can run this pass.
+pub fn applies(scheme: &Scheme) -> bool {
+    core(scheme).is_some()
 }
 
 /// The rates of every fluid particle, as `rates::Pass::run` computes them.
@@ -65,13 +74,12 @@ pub fn run<W: WallTerm>(nl: &NeighbourList, fields: &Fields, scheme: &Scheme, co
         }
         let own = fields.own(i, phases);
         let pair = fields.pair(&own, j, &scheme.grad, scheme.r_max2);
-        let speed = h * pair.v_dot_r.abs() / (pair.r2 + eta2);
         *sh = SharedPair {
             bracket: core.symmetric_bracket(&own, &pair, fields),
             gx: pair.gx,
             gz: pair.gz,
             v_dot_grad: pair.v_dot_grad,
-            visc_speed: if pair.inside() { speed } else { 0.0 },
+            visc_speed: pair.cfl_speed(h, eta2),
         };
     });
     let (shared, p) = (&buf.shared, fields.p);

@@ -141,6 +141,18 @@ impl Pair {
     pub fn inside(&self) -> bool {
         self.f != 0.0
     }
+
+    /// The pair's term h|v_ij·r_ij|/(r²+η²) [m/s] of the CFL limit within the
+    /// support, 0 outside (`h` [m], `eta2` = η² [m²]).
+    #[inline(always)]
+    pub fn cfl_speed(&self, h: f64, eta2: f64) -> f64 {
+        let speed = h * self.v_dot_r.abs() / (self.r2 + eta2);
+        if self.inside() {
+            speed
+        } else {
+            0.0
+        }
+    }
 }
 
 /// What a fluid particle's terms add up before its rates are formed.
