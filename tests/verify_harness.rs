@@ -88,6 +88,7 @@ fn options(root: &Path, out: &str) -> Options {
         progress: false,
         rerun: false,
         drop_frames: false,
+        reuse_from: vec![],
         studies: root.join("studies"),
         reference: common::repo_path("reference_data"),
         command: "test".into(),

@@ -30,6 +30,7 @@ fn quick_profile_tables() {
         progress: false,
         rerun: false,
         drop_frames: false,
+        reuse_from: vec![],
         studies: common::repo_path("verification/studies"),
         reference: common::repo_path("reference_data"),
         command: "verify_snapshot test".into(),

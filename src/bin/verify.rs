@@ -5,6 +5,7 @@
 //! verify [--profile quick|standard|paper] [--only STUDY,...] [--out DIR] [--jobs N]
 //!        [--shard I/N] [--threads N] [--rerun] [--drop-frames] [--quiet]
 //! verify merge DIR... --out DIR
+//! verify plan [--profile P] [--only STUDY,...] [--out DIR] [--reuse-from DIR]
 //! verify quotes [DOC...] [--out DIR]
 //! ```
 //!
@@ -40,6 +41,25 @@ enum Cmd {
     /// Check the numbers the docs quote (`<!-- summary STUDY METRIC RUN -->`)
     /// against the report's summary.json: exit 1 when one is stale.
     Quotes(QuotesArgs),
+    /// Each run of a profile with its estimated cost (particles, Δt, steps, CPU
+    /// hours) and standing (done, importable, checkpointed, to run); printed and
+    /// written to OUT/plan_PROFILE.md.
+    Plan(PlanArgs),
+}
+
+#[derive(Args)]
+struct PlanArgs {
+    /// Profile to plan.
+    #[arg(long, value_enum, default_value = "standard")]
+    profile: Profile,
+    /// Plan only these studies (comma-separated names).
+    #[arg(long, value_delimiter = ',')]
+    only: Vec<String>,
+    /// Report folders whose finished runs of the same case would be taken over.
+    #[arg(long)]
+    reuse_from: Vec<PathBuf>,
+    #[command(flatten)]
+    common: Common,
 }
 
 #[derive(Args)]
@@ -92,6 +112,11 @@ struct RunArgs {
     /// run be reused): a report small enough to commit.
     #[arg(long)]
     drop_frames: bool,
+    /// Report folders (e.g. `reports` for `--out reports/paper`) whose finished
+    /// runs of the identical case, overrides and coordinates are taken over
+    /// instead of running again (repeatable).
+    #[arg(long)]
+    reuse_from: Vec<PathBuf>,
     #[command(flatten)]
     common: Common,
 }
@@ -116,6 +141,7 @@ fn options(c: &Common, command: String) -> Options {
         progress: !c.quiet,
         rerun: false,
         drop_frames: false,
+        reuse_from: vec![],
         studies: c.studies.clone(),
         reference: c.reference.clone(),
         command,
@@ -171,6 +197,16 @@ fn main_inner(cli: Cli) -> Result<bool, SphError> {
             }
             Ok(ok)
         }
+        Some(Cmd::Plan(pa)) => {
+            let opts = Options {
+                profile: pa.profile,
+                only: pa.only,
+                reuse_from: pa.reuse_from,
+                ..options(&pa.common, command)
+            };
+            print!("{}", app::plan(&opts)?);
+            Ok(true)
+        }
         Some(Cmd::Merge(m)) => {
             let opts = options(&m.common, command);
             let o = app::merge(&m.dirs, &opts)?;
@@ -187,6 +223,7 @@ fn main_inner(cli: Cli) -> Result<bool, SphError> {
                 shard,
                 rerun: a.rerun,
                 drop_frames: a.drop_frames,
+                reuse_from: a.reuse_from,
                 ..options(&a.common, command)
             };
             let o = app::run(&opts)?;

@@ -40,6 +40,8 @@ pub struct Options {
     pub reference: PathBuf,
     /// The command line, for the report.
     pub command: String,
+    /// Report folders whose finished runs of the same case are taken over.
+    pub reuse_from: Vec<PathBuf>,
 }
 
 /// What a verify call did.
@@ -110,6 +112,7 @@ pub fn run(opts: &Options) -> Result<Outcome> {
         progress: opts.progress,
         rerun: opts.rerun,
         drop_frames: opts.drop_frames,
+        reuse_from: &opts.reuse_from,
     };
     let done = execute(&mine, &studies, opts.profile, exec)?;
     let ran = done.iter().filter(|(_, f)| *f == Fate::Ran).count();
@@ -136,6 +139,25 @@ pub fn run(opts: &Options) -> Result<Outcome> {
     out.ran = ran;
     out.reused = reused;
     Ok(out)
+}
+
+/// The profile's plan (`verify plan`): each run's estimated cost and standing,
+/// written to `OUT/plan_PROFILE.md`; returns the page.
+pub fn plan(opts: &Options) -> Result<String> {
+    let (studies, _refs, plans) = prepare(opts)?;
+    let mut costs = Vec::with_capacity(plans.len());
+    for p in &plans {
+        costs.push(super::cost::run_cost(p, &studies[p.study], opts.profile, &opts.reuse_from)?);
+    }
+    let dirs: Vec<&Path> = std::iter::once(opts.out.as_path()).chain(opts.reuse_from.iter().map(|d| d.as_path())).collect();
+    let rates: std::collections::HashMap<String, Option<f64>> =
+        studies.iter().map(|s| (s.name().to_string(), super::cost::study_rate(s.name(), &dirs))).collect();
+    let known: Vec<f64> = rates.values().flatten().copied().collect();
+    let global = (!known.is_empty()).then(|| known.iter().sum::<f64>() / known.len() as f64);
+    let page = super::cost::render(opts.profile, &costs, &|s: &str| rates.get(s).copied().flatten(), global);
+    std::fs::create_dir_all(&opts.out).map_err(|e| SphError::io(&opts.out, e))?;
+    write_atomic(&opts.out.join(format!("plan_{}.md", opts.profile.name())), page.as_bytes())?;
+    Ok(page)
 }
 
 /// Build the report from shard folders.

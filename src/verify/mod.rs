@@ -16,6 +16,7 @@
 
 pub mod analysis;
 pub mod app;
+pub mod cost;
 pub mod evaluate;
 pub mod index;
 pub mod plan;
@@ -47,6 +48,9 @@ pub enum Profile {
 }
 
 impl Profile {
+    /// Every profile, from the coarsest.
+    pub const ALL: [Profile; 3] = [Profile::Quick, Profile::Standard, Profile::Paper];
+
     /// Lower-case name, as in study files and folder names.
     pub fn name(self) -> &'static str {
         match self {

@@ -25,7 +25,7 @@ use crate::report::meta::git_commit;
 use crate::run::{run_case, CheckpointPolicy, RunOptions};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
@@ -38,7 +38,7 @@ pub const UNKNOWN_CODE: &str = "unknown (reused run)";
 
 /// How to execute a list of runs.
 #[derive(Debug, Clone, Copy)]
-pub struct ExecOptions {
+pub struct ExecOptions<'a> {
     /// Runs in parallel.
     pub jobs: usize,
     /// Total worker threads.
@@ -50,6 +50,9 @@ pub struct ExecOptions {
     /// Delete each run's frames once measured (its `result.json` still lets the
     /// run be reused), so the report folder is small enough to commit.
     pub drop_frames: bool,
+    /// Other report folders whose finished runs of the identical case, overrides
+    /// and coordinates (under any profile) are taken instead of running again.
+    pub reuse_from: &'a [PathBuf],
 }
 
 /// What happened to one run.
@@ -60,6 +63,8 @@ pub enum Fate {
     Reused,
     /// Only result.json reused.
     ResultReused,
+    /// result.json taken from another report folder (`--reuse-from`).
+    Imported,
 }
 
 fn last_frame_exists(dir: &Path, s: &RunSummary) -> bool {
@@ -97,12 +102,62 @@ fn remove_stale(dir: &Path) -> Result<()> {
 
 /// Run (or reuse) and measure one run, then drop its frames if asked.
 fn one(plan: &RunPlan, study: &Study, profile: Profile, opts: ExecOptions) -> Result<(RunResult, Fate)> {
+    if !opts.rerun {
+        if let Some(r) = imported(plan, study, profile, opts.reuse_from)? {
+            return Ok((r, Fate::Imported));
+        }
+    }
     let r = measure(plan, study, profile, opts.rerun)?;
     let frames = plan.dir.join("frames");
     if opts.drop_frames && frames.exists() {
         std::fs::remove_dir_all(&frames).map_err(|e| SphError::io(&frames, e))?;
     }
     Ok(r)
+}
+
+/// Whether `r` is a finished measurement of `plan`'s run (the same case as
+/// today's schema reads it, the same overrides and coordinates).
+fn same_run(r: &RunResult, plan: &RunPlan, case_json: &serde_json::Value) -> bool {
+    normalised(&r.summary.params) == *case_json && r.sets == plan.sets && r.coords == plan.coords
+}
+
+/// A finished run of `plan` in another report folder: the folder
+/// `DIR/STUDY/runs/PROFILE/NAME` (this profile's first, then the others') and its result.
+pub fn find_import(plan: &RunPlan, study: &Study, profile: Profile, from: &[PathBuf]) -> Option<(PathBuf, RunResult)> {
+    if from.is_empty() {
+        return None;
+    }
+    let case_json = serde_json::to_value(&plan.case).unwrap_or_default();
+    let order = std::iter::once(profile).chain(Profile::ALL.into_iter().filter(move |p| *p != profile));
+    order.flat_map(|pr| from.iter().map(move |dir| super::plan::runs_dir(dir, study.name(), pr).join(&plan.name))).find_map(|src| {
+        let r = RunResult::read(&src).ok()?;
+        (src != plan.dir && same_run(&r, plan, &case_json)).then_some((src, r))
+    })
+}
+
+/// The summary of `plan`'s run when its own folder holds it finished (frames and
+/// run.json, or a result.json of this profile).
+pub fn finished_run_here(plan: &RunPlan, profile: Profile) -> Option<RunSummary> {
+    let case_json = serde_json::to_value(&plan.case).unwrap_or_default();
+    finished_run(&plan.dir, &case_json).or_else(|| {
+        RunResult::read(&plan.dir)
+            .ok()
+            .filter(|r| same_run(r, plan, &case_json) && r.profile == profile)
+            .map(|r| r.summary)
+    })
+}
+
+/// The run's result taken from another report folder (see [`find_import`]) and
+/// written into its own folder under this profile; None when its own folder
+/// already holds a result (reused or run as usual) or no other folder has it.
+fn imported(plan: &RunPlan, study: &Study, profile: Profile, from: &[PathBuf]) -> Result<Option<RunResult>> {
+    if plan.dir.join(RESULT_FILE).is_file() || plan.dir.join("run.json").is_file() {
+        return Ok(None);
+    }
+    let Some((_, mut r)) = find_import(plan, study, profile, from) else { return Ok(None) };
+    r.profile = profile;
+    r.write(&plan.dir)?;
+    Ok(Some(r))
 }
 
 fn measure(plan: &RunPlan, study: &Study, profile: Profile, rerun: bool) -> Result<(RunResult, Fate)> {
@@ -137,7 +192,7 @@ fn measure(plan: &RunPlan, study: &Study, profile: Profile, rerun: bool) -> Resu
             return make(s, Fate::Reused);
         }
         if let Ok(r) = RunResult::read(&plan.dir) {
-            if normalised(&r.summary.params) == case_json && r.sets == plan.sets && r.coords == plan.coords && r.profile == profile {
+            if same_run(&r, plan, &case_json) && r.profile == profile {
                 return Ok((r, Fate::ResultReused));
             }
         }

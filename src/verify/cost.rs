@@ -1,0 +1,201 @@
+//! What a profile costs before it runs (`verify plan`): per run, the fluid
+//! particles, Δt of the first step from the set-up (the case's own integrator and
+//! limits, `crate::timestep`), the steps and rate evaluations to the end time (and
+//! through the relaxation before t = 0), whether the run is finished, can be taken
+//! from another report (`--reuse-from`) or resumes from a checkpoint, and the CPU
+//! time it should take at the rate per thread that the same study's finished runs
+//! reached. An estimate: Δt at rest is an upper bound on a run's Δt, so the steps
+//! are a lower bound wherever the flow speeds up (a finished run's table row shows
+//! both).
+
+use super::plan::RunPlan;
+use super::result::{RunResult, RESULT_FILE};
+use super::runner::{find_import, finished_run_here};
+use super::study::Study;
+use super::Profile;
+use crate::error::Result;
+use crate::integrator::Integrator;
+use crate::output::checkpoint;
+use crate::params::IntegratorKind;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Rate evaluations per step of an integrator.
+fn evaluations_per_step(k: IntegratorKind) -> f64 {
+    match k {
+        IntegratorKind::Epec => 2.0,
+        IntegratorKind::Pec => 1.0,
+    }
+}
+
+/// Where a planned run stands.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Standing {
+    /// Finished in this report folder.
+    Done,
+    /// A finished run of the same case in another report folder (its run folder).
+    Importable(PathBuf),
+    /// A checkpoint at this step: the run resumes from it.
+    Checkpoint(u64),
+    ToRun,
+}
+
+/// One run's estimate.
+#[derive(Debug, Clone)]
+pub struct RunCost {
+    pub study: String,
+    pub run: String,
+    pub n_fluid: usize,
+    pub t_end: f64,
+    /// Relaxation before t = 0 [s].
+    pub relax_time: f64,
+    /// Δt of the first step [s].
+    pub dt0: f64,
+    /// Steps to the end time and through the relaxation at Δt(0).
+    pub steps_estimate: f64,
+    pub evaluations_per_step: f64,
+    pub standing: Standing,
+    /// The finished run's steps (relaxation included) and CPU time [s] (wall × threads), when finished.
+    pub done: Option<(u64, f64)>,
+}
+
+impl RunCost {
+    /// Particle-evaluations to run.
+    pub fn work(&self) -> f64 {
+        self.n_fluid as f64 * self.steps_estimate * self.evaluations_per_step
+    }
+}
+
+/// Particle-evaluations per CPU-second of a finished run.
+fn rate_of(r: &RunResult) -> Option<f64> {
+    let s = &r.summary;
+    let cpu = s.wall_s * s.threads.max(1) as f64;
+    (cpu > 0.0 && s.particle_steps_per_s > 0.0).then(|| s.particle_steps_per_s * s.wall_s * evaluations_per_step(s.solver.integrator) / cpu)
+}
+
+/// One run's estimate (builds its set-up and takes one step).
+pub fn run_cost(plan: &RunPlan, study: &Study, profile: Profile, reuse_from: &[PathBuf]) -> Result<RunCost> {
+    let case = &plan.case;
+    let setup = crate::case::setup::build(case, &study.case_path.display().to_string())?;
+    let (mut p, params) = (setup.particles, setup.params);
+    let mut integ = Integrator::new(&p, &params);
+    let dt0 = integ.advance(&mut p, &params, f64::INFINITY).dt;
+    let relax_time = case.numerics.relax_time;
+    let steps_estimate = if dt0 > 0.0 { ((case.time.end + relax_time) / dt0).ceil() } else { f64::NAN };
+    let here = finished_run_here(plan, profile);
+    let standing = if here.is_some() {
+        Standing::Done
+    } else if let Some((dir, _)) = find_import(plan, study, profile, reuse_from) {
+        Standing::Importable(dir)
+    } else if let Some((step, _)) = checkpoint::list(&plan.dir).ok().and_then(|l| l.into_iter().max_by_key(|(s, _)| *s)) {
+        Standing::Checkpoint(step)
+    } else {
+        Standing::ToRun
+    };
+    let finished = here.or_else(|| find_import(plan, study, profile, reuse_from).map(|(_, r)| r.summary));
+    let done = finished.map(|s| (s.steps + s.relax.map_or(0, |x| x.steps), s.wall_s * s.threads.max(1) as f64));
+    Ok(RunCost {
+        study: study.name().to_string(),
+        run: plan.name.clone(),
+        n_fluid: p.n_fluid,
+        t_end: case.time.end,
+        relax_time,
+        dt0,
+        steps_estimate,
+        evaluations_per_step: evaluations_per_step(params.integrator),
+        standing,
+        done,
+    })
+}
+
+/// Particle-evaluations per CPU-second of the finished runs of `study` in the
+/// report folders `dirs` (any profile): total work over total CPU time; None when
+/// none is finished.
+pub fn study_rate(study: &str, dirs: &[&Path]) -> Option<f64> {
+    let (mut work, mut cpu) = (0.0, 0.0);
+    for d in dirs {
+        for pr in Profile::ALL {
+            let runs = super::plan::runs_dir(d, study, pr);
+            let Ok(entries) = std::fs::read_dir(&runs) else { continue };
+            for e in entries.flatten() {
+                let Ok(r) = RunResult::read(&e.path()) else { continue };
+                if !e.path().join(RESULT_FILE).is_file() {
+                    continue;
+                }
+                if let Some(rate) = rate_of(&r) {
+                    let c = r.summary.wall_s * r.summary.threads.max(1) as f64;
+                    work += rate * c;
+                    cpu += c;
+                }
+            }
+        }
+    }
+    (cpu > 0.0).then(|| work / cpu)
+}
+
+fn hours(s: f64) -> String {
+    if s.is_finite() {
+        format!("{:.2}", s / 3600.0)
+    } else {
+        "–".into()
+    }
+}
+
+/// The plan as a markdown page: one row per run, then the totals.
+pub fn render(profile: Profile, costs: &[RunCost], rates: &dyn Fn(&str) -> Option<f64>, global: Option<f64>) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Plan of the `{}` profile\n", profile.name());
+    let _ = writeln!(
+        s,
+        "Estimated steps: (t_end + relaxation) / Δt of the first step from the set-up (at rest, so a lower bound where the flow speeds up). \
+         CPU time: particle-evaluations / the rate per thread of the same study's finished runs (all studies' rate where none is finished). \
+         A finished run's row also shows its steps and CPU time (wall × threads).\n"
+    );
+    let _ = writeln!(s, "| study | run | fluid particles | t_end [s] | relaxation [s] | Δt(0) [s] | steps (est.) | evaluations/step | standing | CPU (est.) [h] | steps (done) | CPU (done) [h] |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let (mut left, mut total) = (0.0, 0.0);
+    let mut count = [0usize; 4];
+    for c in costs {
+        let rate = rates(&c.study).or(global).unwrap_or(f64::NAN);
+        let cpu = c.work() / rate;
+        total += cpu;
+        let standing = match &c.standing {
+            Standing::Done => {
+                count[0] += 1;
+                "done".to_string()
+            }
+            Standing::Importable(d) => {
+                count[1] += 1;
+                format!("import `{}`", d.display())
+            }
+            Standing::Checkpoint(k) => {
+                count[2] += 1;
+                left += cpu;
+                format!("checkpoint at step {k}")
+            }
+            Standing::ToRun => {
+                count[3] += 1;
+                left += cpu;
+                "to run".to_string()
+            }
+        };
+        let (ds, dc) = c.done.map_or(("".to_string(), "".to_string()), |(st, cp)| (st.to_string(), hours(cp)));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {:.3e} | {:.0} | {} | {} | {} | {} | {} |",
+            c.study, c.run, c.n_fluid, c.t_end, c.relax_time, c.dt0, c.steps_estimate, c.evaluations_per_step, standing, hours(cpu), ds, dc
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n**{} runs**: {} done, {} importable, {} with a checkpoint, {} to run. CPU time (est.): {} h in all, **{} h left** (the checkpointed runs counted whole); on 2 cores at most 2× faster.",
+        costs.len(),
+        count[0],
+        count[1],
+        count[2],
+        count[3],
+        hours(total),
+        hours(left)
+    );
+    s
+}
