@@ -26,7 +26,7 @@ use crate::physics::shepard::density_filter;
 use crate::physics::surface_tension::{InterfaceFields, Pairs};
 use crate::scheme::Scheme;
 use crate::symmetric_pass::PairBuffer;
-use crate::rates::{concentration_norms, evaluate_with, needs_kernel_values, needs_pair_kernel, particle_fields, AuxFields, Rate};
+use crate::rates::{concentration_norms, density_gradients, evaluate_with, needs_kernel_values, needs_pair_kernel, particle_fields, AuxFields, Rate};
 use crate::timestep::{time_step, TimeStep};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -90,6 +90,8 @@ pub struct Integrator {
     pub interface: InterfaceFields,
     /// Concentration normalisation N_i (empty unless the consistent form normalises).
     pub conc_norm: Vec<f64>,
+    /// Renormalised density gradients (δ-SPH's consistent form only).
+    pub density_gradient: Vec<[f64; 2]>,
     /// Sound speed per fluid particle [m/s] (empty unless the force pass needs it).
     pub sound: Vec<f64>,
     /// Fluid volumes m_i/ρ_i of the last evaluation [m²].
@@ -140,6 +142,7 @@ impl Integrator {
             walls,
             interface: InterfaceFields::default(),
             conc_norm: Vec::new(),
+            density_gradient: Vec::new(),
             sound: Vec::new(),
             volume: Vec::new(),
             kernel: PairKernel::default(),
@@ -208,7 +211,8 @@ impl Integrator {
             self.interface.compute_with(&pairs, params.h, st.curvature_correction);
         }
         concentration_norms(&pairs, params, &mut self.conc_norm);
-        let aux = AuxFields { walls: &self.walls, interface: Some(&self.interface), conc_norm: &self.conc_norm, sound: &self.sound };
+        density_gradients(&pairs, params, &mut self.density_gradient);
+        let aux = AuxFields { walls: &self.walls, interface: Some(&self.interface), conc_norm: &self.conc_norm, sound: &self.sound, density_gradient: &self.density_gradient };
         evaluate_with(&pairs, &aux, &self.scheme, &mut self.pair_buffer, &mut self.rates);
         self.rates_valid = true;
         self.evaluations += 1;

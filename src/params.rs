@@ -222,6 +222,27 @@ impl SchemeKind {
     }
 }
 
+/// The reference that δ-SPH's density diffusion subtracts from ρ_j − ρ_i
+/// (`numerics.delta_form`; `physics::density_diffusion`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DeltaForm {
+    /// The hydrostatic density difference of the pair (Fourtakas et al. 2019;
+    /// default).
+    #[default]
+    Hydrostatic,
+    /// ½(⟨∇ρ⟩^L_i + ⟨∇ρ⟩^L_j)·(r_j − r_i) with the renormalised density gradients
+    /// (Antuono et al. 2010): zero for any linear density field, at walls and
+    /// interfaces too (`physics::density_gradient`).
+    Consistent,
+}
+
+impl DeltaForm {
+    pub fn is_hydrostatic(&self) -> bool {
+        *self == DeltaForm::Hydrostatic
+    }
+}
+
 /// How a step advances the state (`numerics.integrator`; `crate::integrator`).
 /// Both are the predictor–corrector φ^{n+1} = φ^n + Δt·rate(φ^{n+½}); they differ in
 /// the rates of the predictor φ^{n+½} = φ^n + ½Δt·rate(·), in PySPH's names:
@@ -274,6 +295,10 @@ pub struct SolverParams {
     /// Default 0 (off, as in the paper); absent in a run.json written before it existed.
     #[serde(default)]
     pub delta: f64,
+    /// What δ-SPH's diffusion subtracts from ρ_j − ρ_i. Default `Hydrostatic`;
+    /// absent in a run.json written before it existed.
+    #[serde(default, skip_serializing_if = "DeltaForm::is_hydrostatic")]
+    pub delta_form: DeltaForm,
     /// XSPH coefficient ε [-]. Default 0 (off).
     pub xsph: f64,
     /// Artificial stress ε [-] (Monaghan 2000). Default 0 (off); absent in a

@@ -9,7 +9,7 @@
 //! rates, in neighbour order, so results are bit-identical on any thread count.
 
 use crate::neighbours::NeighbourList;
-use crate::params::{SchemeKind, SolverParams, WallModel};
+use crate::params::{DeltaForm, SchemeKind, SolverParams, WallModel};
 use crate::particles::Particles;
 use crate::physics::concentration::{self, ConcentrationForm};
 use crate::physics::eos::{sound_speed, tait_pressure};
@@ -115,6 +115,8 @@ pub struct AuxFields<'a> {
     pub conc_norm: &'a [f64],
     /// Sound speeds c_i ([`particle_fields`]); empty: computed where needed.
     pub sound: &'a [f64],
+    /// Renormalised density gradients ([`density_gradients`]); empty unless δ-SPH's consistent form is on.
+    pub density_gradient: &'a [[f64; 2]],
 }
 
 /// Whether the passes need the kernel values W as well as F (the colour pass of
@@ -128,7 +130,23 @@ pub fn needs_kernel_values(params: &SolverParams) -> bool {
 /// normalisation's; the force pass computes its own).
 pub fn needs_pair_kernel(params: &SolverParams) -> bool {
     let c = &params.concentration;
-    needs_kernel_values(params) || (c.active && c.normalise && c.form == ConcentrationForm::Consistent)
+    needs_kernel_values(params) || (c.active && c.normalise && c.form == ConcentrationForm::Consistent) || needs_density_gradient(params)
+}
+
+/// Whether δ-SPH's consistent form is on (it reads the renormalised density gradients).
+pub fn needs_density_gradient(params: &SolverParams) -> bool {
+    params.delta > 0.0 && params.delta_form == DeltaForm::Consistent
+}
+
+/// The renormalised density gradients of δ-SPH's consistent form
+/// (`physics::density_gradient`) into `out`; left empty when the form is off.
+pub fn density_gradients(pairs: &Pairs, params: &SolverParams, out: &mut Vec<[f64; 2]>) {
+    if !needs_density_gradient(params) {
+        out.clear();
+        return;
+    }
+    let Pairs { p, nl, kernel, volume } = *pairs;
+    crate::physics::density_gradient::compute(p, nl, kernel, volume, out);
 }
 
 /// Evaluate all rates given the auxiliary fields of this state, with the terms of
@@ -136,7 +154,7 @@ pub fn needs_pair_kernel(params: &SolverParams) -> bool {
 /// so that the choice is made once per evaluation, not per pair.
 pub fn evaluate_with(pairs: &Pairs, aux: &AuxFields, scheme: &Scheme, buf: &mut PairBuffer, out: &mut Vec<Rate>) {
     let Pairs { p, nl, volume, .. } = *pairs;
-    let fields = Fields { p, volume, sound: aux.sound, conc_norm: aux.conc_norm, interface: aux.interface };
+    let fields = Fields { p, volume, sound: aux.sound, conc_norm: aux.conc_norm, interface: aux.interface, density_gradient: aux.density_gradient };
     out.resize(p.n_fluid, Rate::default());
     let params = &scheme.params;
     let adami = AdamiWalls { params, states: aux.walls };
@@ -243,7 +261,7 @@ mod tests {
         let scheme = Scheme::resolve(&params);
         assert!(symmetric_pass::applies(&scheme) && integ.nl.has_mirrors(), "the symmetric pass ran");
         let pairs = Pairs { p: &p, nl: &integ.nl, kernel: &integ.kernel, volume: &integ.volume };
-        let fields = Fields { p: &p, volume: &integ.volume, sound: &integ.sound, conc_norm: &integ.conc_norm, interface: Some(&integ.interface) };
+        let fields = Fields { p: &p, volume: &integ.volume, sound: &integ.sound, conc_norm: &integ.conc_norm, interface: Some(&integ.interface), density_gradient: &[] };
         let pass = Pass { nl: pairs.nl, fields, scheme: &scheme };
         let mut looped = vec![Rate::default(); p.n_fluid];
         let adami = AdamiWalls { params: &params, states: &integ.walls };

@@ -7,7 +7,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-use twophase_sph::verify::app::{merge, run, Options};
+use twophase_sph::verify::app::{merge, plan, run, Options};
 use twophase_sph::verify::Profile;
 
 fn tiny(bound: &str) -> String {
@@ -89,6 +89,7 @@ fn options(root: &Path, out: &str) -> Options {
         rerun: false,
         drop_frames: false,
         reuse_from: vec![],
+        finished_only: false,
         studies: root.join("studies"),
         reference: common::repo_path("reference_data"),
         command: "test".into(),
@@ -194,6 +195,47 @@ fn jobs_shards_and_merge_give_identical_reports_and_runs_are_reused() {
     let again = run(&slim).unwrap();
     assert_eq!((again.ran, again.reused), (0, 4), "result.json alone lets a run be reused");
     assert_same(&files, &deterministic_files(&root.join("slim")), "a report from result.json alone");
+}
+
+#[test]
+fn a_profile_takes_over_another_reports_identical_runs_and_plans_its_cost() {
+    // the standard and paper profiles of `tiny` sweep the same Δx = 0.1 m run
+    let root = study_dir("verify_harness_reuse", "");
+    let mut standard = options(&root, "std");
+    standard.profile = Profile::Standard;
+    standard.drop_frames = true;
+    assert_eq!(run(&standard).unwrap().ran, 1);
+    let mut paper = options(&root, "paper");
+    paper.profile = Profile::Paper;
+    paper.reuse_from = vec![root.join("std")];
+    let page = plan(&paper).unwrap();
+    assert!(page.contains("| tiny | dx_0.1 |") && page.contains("import `"), "{page}");
+    assert!(page.contains("1 importable, 0 with a checkpoint, 0 to run"), "{page}");
+    assert!(root.join("paper/plan_paper.md").is_file());
+    let o = run(&paper).unwrap();
+    assert_eq!((o.ran, o.reused), (0, 1), "the identical run is taken over, not run");
+    let results = |d: &str| std::fs::read_to_string(root.join(d).join("tiny/results.csv")).unwrap();
+    assert_eq!(results("paper"), results("std"), "the same results table");
+    assert!(plan(&paper).unwrap().contains("1 done, 0 importable"));
+    // without the other report the run is planned to run, with its cost
+    let alone = plan(&options(&root, "alone")).unwrap();
+    assert!(alone.contains("0 done, 0 importable, 0 with a checkpoint, 4 to run"), "{alone}");
+    assert!(alone.contains("| tiny | dx_0.125__cfl_low | 64 | 0.1 |"), "{alone}");
+
+    // a report of the finished runs only: one run of four removed, nothing run
+    let full = options(&root, "quick");
+    assert_eq!(run(&full).unwrap().ran, 4);
+    std::fs::remove_dir_all(root.join("quick/tiny/runs/quick/dx_0.125__cfl_low")).unwrap();
+    let mut partial = options(&root, "quick");
+    partial.finished_only = true;
+    let o = run(&partial).unwrap();
+    assert_eq!((o.ran, o.reused), (0, 3));
+    let index = std::fs::read_to_string(root.join("quick/index.html")).unwrap();
+    assert!(index.contains("Only the finished runs: 3 of the 4 runs of the `quick` profile"), "{index}");
+    assert!(!std::fs::read_to_string(root.join("quick/tiny/results.csv")).unwrap().contains("dx_0.125__cfl_low"));
+    let mut none = options(&root, "empty");
+    none.finished_only = true;
+    assert!(run(&none).unwrap_err().to_string().contains("no run of the `quick` profile"));
 }
 
 #[test]

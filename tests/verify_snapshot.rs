@@ -31,6 +31,7 @@ fn quick_profile_tables() {
         rerun: false,
         drop_frames: false,
         reuse_from: vec![],
+        finished_only: false,
         studies: common::repo_path("verification/studies"),
         reference: common::repo_path("reference_data"),
         command: "verify_snapshot test".into(),

@@ -3,7 +3,8 @@
 //!
 //! ```text
 //! verify [--profile quick|standard|paper] [--only STUDY,...] [--out DIR] [--jobs N]
-//!        [--shard I/N] [--threads N] [--rerun] [--drop-frames] [--quiet]
+//!        [--shard I/N] [--threads N] [--rerun] [--drop-frames] [--reuse-from DIR]
+//!        [--finished-only] [--quiet]
 //! verify merge DIR... --out DIR
 //! verify plan [--profile P] [--only STUDY,...] [--out DIR] [--reuse-from DIR]
 //! verify quotes [DOC...] [--out DIR]
@@ -117,6 +118,11 @@ struct RunArgs {
     /// instead of running again (repeatable).
     #[arg(long)]
     reuse_from: Vec<PathBuf>,
+    /// Run nothing: build the report from the runs already finished (here or in
+    /// `--reuse-from`), leaving out the studies with none; the report says how
+    /// many it shows.
+    #[arg(long)]
+    finished_only: bool,
     #[command(flatten)]
     common: Common,
 }
@@ -142,6 +148,7 @@ fn options(c: &Common, command: String) -> Options {
         rerun: false,
         drop_frames: false,
         reuse_from: vec![],
+        finished_only: false,
         studies: c.studies.clone(),
         reference: c.reference.clone(),
         command,
@@ -224,6 +231,7 @@ fn main_inner(cli: Cli) -> Result<bool, SphError> {
                 rerun: a.rerun,
                 drop_frames: a.drop_frames,
                 reuse_from: a.reuse_from,
+                finished_only: a.finished_only,
                 ..options(&a.common, command)
             };
             let o = app::run(&opts)?;

@@ -283,6 +283,12 @@ pub struct Numerics {
     /// the usual value). Default 0 (off).
     #[serde(default)]
     pub delta: f64,
+    /// What the δ-SPH diffusion subtracts from ρ_j − ρ_i: "hydrostatic" (default:
+    /// the pair's hydrostatic density difference, Fourtakas et al. 2019) or
+    /// "consistent" (the renormalised density gradients of Antuono et al. 2010,
+    /// `physics::density_gradient`). Read only with `delta` > 0.
+    #[serde(default, skip_serializing_if = "crate::params::DeltaForm::is_hydrostatic")]
+    pub delta_form: crate::params::DeltaForm,
     /// XSPH ε [-]. Default 0 (off).
     #[serde(default)]
     pub xsph: f64,

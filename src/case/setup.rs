@@ -249,6 +249,7 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
         viscosity: n.viscosity,
         alpha: n.alpha,
         delta: n.delta,
+        delta_form: n.delta_form,
         background_pressure: n.background_pressure,
         surface_tension: crate::physics::surface_tension::SurfaceTensionParams { sigma: n.sigma, curvature_correction: n.curvature_correction, density_scaled: n.csf_density_scaled },
         xsph: n.xsph,

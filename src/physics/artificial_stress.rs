@@ -94,7 +94,7 @@ mod tests {
         let pair = Pair { j: 1, rx, rz, r2: rx * rx, f, gx: f * rx, gz: 0.0, vx: 0.0, vz: 0.0, v_dot_grad: 0.0, v_dot_r: 0.0, rho: 1000.0, p: -500.0, m: 0.1, phase: 0, same: true };
         let own = Own { i: 0, x: 0.01, z: 0.0, vx: 0.0, vz: 0.0, rho: 1000.0, p: -500.0, m: 0.1, c: 20.0, phase: 0 };
         let particles = crate::particles::Particles::default();
-        let fields = Fields { p: &particles, volume: &[], sound: &[], conc_norm: &[], interface: None };
+        let fields = Fields { p: &particles, volume: &[], sound: &[], conc_norm: &[], interface: None, density_gradient: &[] };
         let mut s = Sums::default();
         t.add(&own, &pair, &fields, &mut s);
         assert!(s.ax > 0.0 && s.az == 0.0, "{s:?}");

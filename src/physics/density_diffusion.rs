@@ -11,8 +11,17 @@
 //! pair's phase. With ∇_iW_ij = F r_ij this is
 //! `−2 δ h c_0 (ρ_j − ρ_i − ρ^H_ji) F |r|²/(|r|² + η²) V_j` per pair.
 //! `numerics.delta` = δ, 0 by default (off, as in the paper); 0.1 is the usual value.
+//!
+//! With `numerics.delta_form = "consistent"` the reference subtracted is Antuono,
+//! Colagrossi, Marrone & Molteni's (2010, Comput. Phys. Commun. 181:532, §2)
+//! instead: `ψ_ji = 2(ρ_j − ρ_i) r_ji/|r_ij|² − (⟨∇ρ⟩^L_i + ⟨∇ρ⟩^L_j)`, with the
+//! renormalised gradients of `physics::density_gradient` (same phase), which
+//! vanishes for any linear density field, the hydrostatic one included, however
+//! the support is cut. Per pair `−δ h c_0 F V_j [2(ρ_j − ρ_i) − (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·r_ji]`
+//! (no η: F r² is bounded as r → 0, and an η² in one of the two parts would
+//! leave a linear field a residual).
 
-use crate::params::{PhaseConstants, SolverParams};
+use crate::params::{DeltaForm, PhaseConstants, SolverParams};
 use crate::physics::pair::{Fields, Own, Pair, PairTerm, Sums};
 
 /// One same-phase pair for the diffusion term.
@@ -95,11 +104,20 @@ pub fn density_diffusion(delta_h_c0: f64, pair: &DiffusionPair, hydro: &Hydrosta
     -2.0 * delta_h_c0 * psi * pair.f * pair.r2 / pair.r2_eta * pair.v_j
 }
 
+/// dρ_i/dt contribution of one same-phase pair in the consistent form
+/// [kg/(m³ s)]; `grad_sum_dot_rji` = (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·(r_j − r_i) [kg/m³].
+#[inline(always)]
+pub fn consistent_density_diffusion(delta_h_c0: f64, pair: &DiffusionPair, grad_sum_dot_rji: f64) -> f64 {
+    -delta_h_c0 * pair.f * pair.v_j * (2.0 * pair.rho_ji - grad_sum_dot_rji)
+}
+
 /// The δ-SPH term of a scheme's pass list, per phase.
 #[derive(Debug, Clone, Copy)]
 pub struct DeltaSph {
     /// δ [-].
     pub delta: f64,
+    /// The reference subtracted from ρ_j − ρ_i.
+    pub form: DeltaForm,
     /// δ h c_0 of each fluid phase [m²/s].
     pub delta_h_c0: [f64; 2],
     pub hydro: [HydrostaticDensity; 2],
@@ -113,6 +131,7 @@ impl DeltaSph {
         let delta_h = params.delta * params.h;
         (delta_h != 0.0).then(|| Self {
             delta: params.delta,
+            form: params.delta_form,
             delta_h_c0: params.phases.map(|k| delta_h * k.c0),
             hydro: params.phases.map(|k| HydrostaticDensity::new(params.gravity, &k)),
             eta2: params.eta2(),
@@ -126,12 +145,23 @@ impl PairTerm for DeltaSph {
     fn add(&self, i: &Own, j: &Pair, f: &Fields, s: &mut Sums) {
         if j.same {
             let pair = DiffusionPair { rho_ji: j.rho - i.rho, z_ij: j.rz, f: j.f, r2: j.r2, r2_eta: j.r2 + self.eta2, v_j: f.volume[j.j] };
-            s.ddiff += density_diffusion(self.delta_h_c0[i.phase], &pair, &self.hydro[i.phase]);
+            s.ddiff += match self.form {
+                DeltaForm::Hydrostatic => density_diffusion(self.delta_h_c0[i.phase], &pair, &self.hydro[i.phase]),
+                DeltaForm::Consistent => {
+                    let (gi, gj) = (f.density_gradient[i.i], f.density_gradient[j.j]);
+                    // r_ji = −r_ij
+                    let g_dot = -((gi[0] + gj[0]) * j.rx + (gi[1] + gj[1]) * j.rz);
+                    consistent_density_diffusion(self.delta_h_c0[i.phase], &pair, g_dot)
+                }
+            };
         }
     }
 
     fn describe(&self, out: &mut Vec<String>) {
-        out.push(format!("δ-SPH density diffusion (Molteni & Colagrossi 2009, hydrostatic correction of Fourtakas et al. 2019), same phase only, δ = {}", self.delta));
+        out.push(match self.form {
+            DeltaForm::Hydrostatic => format!("δ-SPH density diffusion (Molteni & Colagrossi 2009, hydrostatic correction of Fourtakas et al. 2019), same phase only, δ = {}", self.delta),
+            DeltaForm::Consistent => format!("δ-SPH density diffusion, consistent form (Antuono et al. 2010: renormalised density gradients of the own phase), same phase only, δ = {}", self.delta),
+        });
     }
 }
 

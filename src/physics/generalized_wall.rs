@@ -323,6 +323,7 @@ pub(crate) mod tests {
             viscosity: ViscosityForm::Cleary,
             alpha: 0.0,
             delta: 0.0,
+            delta_form: Default::default(),
             background_pressure: 0.0,
             surface_tension: crate::physics::surface_tension::SurfaceTensionParams { sigma: 0.0, curvature_correction: false, density_scaled: false },
             xsph: 0.0,

@@ -7,6 +7,7 @@ pub mod concentration;
 pub mod conservative_shepard;
 pub mod continuity;
 pub mod density_diffusion;
+pub mod density_gradient;
 pub mod eos;
 pub mod generalized_wall;
 pub mod interface_pressure;

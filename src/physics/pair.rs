@@ -24,6 +24,9 @@ pub struct Fields<'a> {
     pub conc_norm: &'a [f64],
     /// Colour, normal and curvature fields (read by the CSF term only, when σ > 0).
     pub interface: Option<&'a InterfaceFields>,
+    /// Renormalised density gradients ⟨∇ρ⟩^L_j [kg/m⁴] (`physics::density_gradient`;
+    /// read by δ-SPH's consistent form only, empty otherwise).
+    pub density_gradient: &'a [[f64; 2]],
 }
 
 impl Fields<'_> {

@@ -184,7 +184,7 @@ mod tests {
         p.p[0] = 300.0;
         p.p[1] = 100.0;
         let volume = [dx * dx, dx * dx];
-        let fields = Fields { p: &p, volume: &volume, sound: &[], conc_norm: &[], interface: None };
+        let fields = Fields { p: &p, volume: &volume, sound: &[], conc_norm: &[], interface: None, density_gradient: &[] };
         let grad = crate::kernel::GradFactor::new(params.h);
         let own = fields.own(0, &params.phases);
         let pair = fields.pair(&own, 1, &grad, 4.0 * params.h * params.h);

@@ -7,7 +7,7 @@ use super::evaluate::{add_curve_metrics, load_references, RefData};
 use super::index::{index_html, study_html, Provenance};
 use super::plan::{in_shard, plan_study, RunPlan};
 use super::result::RunResult;
-use super::runner::{execute, ExecOptions, Fate};
+use super::runner::{execute, find_import, finished_run_here, ExecOptions, Fate};
 use super::shard::{find_result, read_manifests, Manifest};
 use super::study::Study;
 use super::study_load::load_studies;
@@ -42,6 +42,8 @@ pub struct Options {
     pub command: String,
     /// Report folders whose finished runs of the same case are taken over.
     pub reuse_from: Vec<PathBuf>,
+    /// Run nothing: report the runs already finished (here or in `reuse_from`).
+    pub finished_only: bool,
 }
 
 /// What a verify call did.
@@ -101,6 +103,7 @@ fn prepare(opts: &Options) -> Result<(Vec<Study>, RefData, Vec<RunPlan>)> {
 /// Run the studies (or this shard's runs) and, unless sharded, write the report.
 pub fn run(opts: &Options) -> Result<Outcome> {
     let (studies, refs, plans) = prepare(opts)?;
+    let (studies, plans, partial) = if opts.finished_only { finished_subset(studies, plans, opts)? } else { (studies, plans, None) };
     let threads = threads(opts)?;
     let mine: Vec<&RunPlan> = plans.iter().enumerate().filter(|(k, _)| in_shard(*k, opts.shard)).map(|(_, p)| p).collect();
     for p in &mine {
@@ -135,7 +138,7 @@ pub fn run(opts: &Options) -> Result<Outcome> {
         });
     }
     let results: Vec<RunResult> = done.into_iter().map(|(r, _)| r).collect();
-    let mut out = report(&studies, &refs, &plans, results, opts)?;
+    let mut out = report(&studies, &refs, &plans, results, opts, partial)?;
     out.ran = ran;
     out.reused = reused;
     Ok(out)
@@ -160,6 +163,30 @@ pub fn plan(opts: &Options) -> Result<String> {
     Ok(page)
 }
 
+/// The studies with at least one finished run (here, or importable from
+/// `reuse_from`) and those runs only, re-planned so that the indices match, with
+/// the sentence the report states about what it leaves out.
+fn finished_subset(studies: Vec<Study>, plans: Vec<RunPlan>, opts: &Options) -> Result<(Vec<Study>, Vec<RunPlan>, Option<String>)> {
+    let finished = |p: &RunPlan, st: &Study| finished_run_here(p, opts.profile).is_some() || find_import(p, st, opts.profile, &opts.reuse_from).is_some();
+    let done: Vec<(String, String)> = plans.iter().filter(|p| finished(p, &studies[p.study])).map(|p| (studies[p.study].name().to_string(), p.name.clone())).collect();
+    let total = plans.len();
+    let kept: Vec<Study> = studies.into_iter().filter(|s| done.iter().any(|(n, _)| n == s.name())).collect();
+    let plans: Vec<RunPlan> = plan_all(&kept, opts.profile, &opts.out)?
+        .into_iter()
+        .filter(|p| done.iter().any(|(n, r)| n == kept[p.study].name() && *r == p.name))
+        .collect();
+    if plans.is_empty() {
+        return Err(SphError::Usage(format!("--finished-only: no run of the `{}` profile in the studies asked for is finished", opts.profile.name())));
+    }
+    let note = format!(
+        "Only the finished runs: {} of the {total} runs of the `{}` profile in the studies asked for; `verify plan --profile {}` lists the others and what they cost.",
+        plans.len(),
+        opts.profile.name(),
+        opts.profile.name()
+    );
+    Ok((kept, plans, Some(note)))
+}
+
 /// Build the report from shard folders.
 pub fn merge(dirs: &[PathBuf], opts: &Options) -> Result<Outcome> {
     if dirs.is_empty() {
@@ -179,13 +206,13 @@ pub fn merge(dirs: &[PathBuf], opts: &Options) -> Result<Outcome> {
         r.write(&p.dir)?;
         results.push(r);
     }
-    let mut out = report(&studies, &refs, &plans, results, &opts)?;
+    let mut out = report(&studies, &refs, &plans, results, &opts, None)?;
     out.reused = plans.len();
     Ok(out)
 }
 
 /// Each study's folder, `summary.json` and `index.html`.
-fn report(studies: &[Study], refs: &RefData, plans: &[RunPlan], results: Vec<RunResult>, opts: &Options) -> Result<Outcome> {
+fn report(studies: &[Study], refs: &RefData, plans: &[RunPlan], results: Vec<RunResult>, opts: &Options, partial: Option<String>) -> Result<Outcome> {
     let mut per_study: Vec<Vec<RunResult>> = studies.iter().map(|_| Vec::new()).collect();
     for (p, r) in plans.iter().zip(results) {
         per_study[p.study].push(r);
@@ -206,6 +233,7 @@ fn report(studies: &[Study], refs: &RefData, plans: &[RunPlan], results: Vec<Run
         command: opts.command.clone(),
         performance: opts.out.join("performance/performance.md").is_file(),
         performance_cases: opts.out.join("performance/cases.md").is_file(),
+        partial,
     };
     for st in &outputs {
         write_atomic(&opts.out.join(&st.name).join("index.html"), study_html(&prov, st).as_bytes())?;

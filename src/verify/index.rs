@@ -29,6 +29,8 @@ pub struct Provenance {
     pub performance: bool,
     /// Whether `OUT/performance/cases.md` (made by `sph bench --cases --report OUT`) is there.
     pub performance_cases: bool,
+    /// What a report of the finished runs only leaves out (`verify --finished-only`).
+    pub partial: Option<String>,
 }
 
 /// HTML-escape text.
@@ -130,11 +132,12 @@ fn head(title: &str) -> String {
 
 fn provenance(p: &Provenance) -> String {
     format!(
-        "<p>Code commit: <code>{}</code>. Date: {}. Profile: <code>{}</code>. Made by: <code>{}</code>. Checked against Zamanipour, Omidvar &amp; Tayebi (2017) and the data in <code>reference_data/</code>.</p>\n",
+        "<p>Code commit: <code>{}</code>. Date: {}. Profile: <code>{}</code>. Made by: <code>{}</code>. Checked against Zamanipour, Omidvar &amp; Tayebi (2017) and the data in <code>reference_data/</code>.</p>\n{}",
         esc(&p.commit),
         esc(&p.date),
         p.profile.name(),
-        esc(&p.command)
+        esc(&p.command),
+        p.partial.as_ref().map_or_else(String::new, |n| format!("<p><strong>{}</strong></p>\n", esc(n)))
     )
 }
 
@@ -275,6 +278,7 @@ mod tests {
             command: "verify".into(),
             performance: true,
             performance_cases: true,
+            partial: None,
         };
         let h = index_html(&p, std::slice::from_ref(&st));
         for t in ["abc123", "2024-01-01", "quick", "summary.json", "performance/performance.md", "performance/cases.md", "1 of 2 checks fail", "href=\"s/index.html\"", "src=\"s/p.svg\"", "<code>m&lt;1&gt;</code> (1)", "class=\"fail\""] {
@@ -308,7 +312,7 @@ mod tests {
         let rows: Vec<SummaryRow> =
             (0..20_000).map(|k| row(&format!("metric_{}", k % 7), format!("scheme=paper, dx [m]={k}, h/dx [-]=1.3, c0_water [m/s]=22.1"), k as f64, None, k % 3 != 0)).collect();
         let st = study(rows, None);
-        let p = Provenance { commit: "c".into(), date: "d".into(), profile: Profile::Standard, command: "verify".into(), performance: false, performance_cases: false };
+        let p = Provenance { commit: "c".into(), date: "d".into(), profile: Profile::Standard, command: "verify".into(), performance: false, performance_cases: false, partial: None };
         let h = index_html(&p, std::slice::from_ref(&st));
         assert!(h.len() < 10_000, "{} bytes", h.len());
         // the study page states the common parameters once, each check its own dx only

@@ -63,6 +63,7 @@ pub fn param_pairs(s: &RunSummary) -> Vec<(String, String)> {
         ("viscosity".into(), enum_name(&p.viscosity)),
         ("alpha [-]".into(), format!("{}", p.alpha)),
         ("delta [-]".into(), format!("{}", p.delta)),
+        ("delta_form".into(), if p.delta > 0.0 { enum_name(&p.delta_form) } else { "-".into() }),
         ("xsph [-]".into(), format!("{}", p.xsph)),
         ("artificial_stress [-]".into(), format!("{}", p.artificial_stress)),
         ("riemann_diffusion [-]".into(), format!("{}", p.riemann_diffusion)),
