@@ -9,7 +9,7 @@
 //! both).
 
 use super::plan::RunPlan;
-use super::result::{RunResult, RESULT_FILE};
+use super::result::RunResult;
 use super::runner::{find_import, finished_run_here};
 use super::study::Study;
 use super::Profile;
@@ -66,11 +66,10 @@ impl RunCost {
     }
 }
 
-/// Particle-evaluations per CPU-second of a finished run.
+/// Particle-evaluations per CPU-second (per thread) of a finished run.
 fn rate_of(r: &RunResult) -> Option<f64> {
     let s = &r.summary;
-    let cpu = s.wall_s * s.threads.max(1) as f64;
-    (cpu > 0.0 && s.particle_steps_per_s > 0.0).then(|| s.particle_steps_per_s * s.wall_s * evaluations_per_step(s.solver.integrator) / cpu)
+    (s.wall_s > 0.0 && s.particle_steps_per_s > 0.0).then(|| s.particle_steps_per_s * evaluations_per_step(s.solver.integrator) / s.threads.max(1) as f64)
 }
 
 /// One run's estimate (builds its set-up and takes one step).
@@ -83,16 +82,16 @@ pub fn run_cost(plan: &RunPlan, study: &Study, profile: Profile, reuse_from: &[P
     let relax_time = case.numerics.relax_time;
     let steps_estimate = if dt0 > 0.0 { ((case.time.end + relax_time) / dt0).ceil() } else { f64::NAN };
     let here = finished_run_here(plan, profile);
-    let standing = if here.is_some() {
-        Standing::Done
-    } else if let Some((dir, _)) = find_import(plan, study, profile, reuse_from) {
-        Standing::Importable(dir)
-    } else if let Some((step, _)) = checkpoint::list(&plan.dir).ok().and_then(|l| l.into_iter().max_by_key(|(s, _)| *s)) {
-        Standing::Checkpoint(step)
-    } else {
-        Standing::ToRun
+    let import = if here.is_some() { None } else { find_import(plan, study, profile, reuse_from) };
+    let standing = match (&here, &import) {
+        (Some(_), _) => Standing::Done,
+        (None, Some((dir, _))) => Standing::Importable(dir.clone()),
+        (None, None) => match checkpoint::list(&plan.dir).ok().and_then(|l| l.into_iter().map(|(s, _)| s).max()) {
+            Some(step) => Standing::Checkpoint(step),
+            None => Standing::ToRun,
+        },
     };
-    let finished = here.or_else(|| find_import(plan, study, profile, reuse_from).map(|(_, r)| r.summary));
+    let finished = here.or_else(|| import.map(|(_, r)| r.summary));
     let done = finished.map(|s| (s.steps + s.relax.map_or(0, |x| x.steps), s.wall_s * s.threads.max(1) as f64));
     Ok(RunCost {
         study: study.name().to_string(),
@@ -119,9 +118,6 @@ pub fn study_rate(study: &str, dirs: &[&Path]) -> Option<f64> {
             let Ok(entries) = std::fs::read_dir(&runs) else { continue };
             for e in entries.flatten() {
                 let Ok(r) = RunResult::read(&e.path()) else { continue };
-                if !e.path().join(RESULT_FILE).is_file() {
-                    continue;
-                }
                 if let Some(rate) = rate_of(&r) {
                     let c = r.summary.wall_s * r.summary.threads.max(1) as f64;
                     work += rate * c;
