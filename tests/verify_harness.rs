@@ -212,6 +212,10 @@ fn a_profile_takes_over_another_reports_identical_runs_and_plans_its_cost() {
     assert!(page.contains("| tiny | dx_0.1 |") && page.contains("import `"), "{page}");
     assert!(page.contains("1 importable, 0 with a checkpoint, 0 to run"), "{page}");
     assert!(root.join("paper/plan_paper.md").is_file());
+    // a stale run.json of another case in the run's own folder does not stop it
+    let own = root.join("paper/tiny/runs/paper/dx_0.1");
+    std::fs::create_dir_all(&own).unwrap();
+    std::fs::write(own.join("run.json"), "{}").unwrap();
     let o = run(&paper).unwrap();
     assert_eq!((o.ran, o.reused), (0, 1), "the identical run is taken over, not run");
     let results = |d: &str| std::fs::read_to_string(root.join(d).join("tiny/results.csv")).unwrap();

@@ -148,10 +148,11 @@ pub fn finished_run_here(plan: &RunPlan, profile: Profile) -> Option<RunSummary>
 }
 
 /// The run's result taken from another report folder (see [`find_import`]) and
-/// written into its own folder under this profile; None when its own folder
-/// already holds a result (reused or run as usual) or no other folder has it.
+/// written into its own folder under this profile (over a stale one); None when
+/// its own folder already holds it finished (reused as usual) or no other
+/// folder has it.
 fn imported(plan: &RunPlan, study: &Study, profile: Profile, from: &[PathBuf]) -> Result<Option<RunResult>> {
-    if plan.dir.join(RESULT_FILE).is_file() || plan.dir.join("run.json").is_file() {
+    if from.is_empty() || finished_run_here(plan, profile).is_some() {
         return Ok(None);
     }
     let Some((_, mut r)) = find_import(plan, study, profile, from) else { return Ok(None) };
