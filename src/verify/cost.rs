@@ -15,7 +15,7 @@ use super::study::Study;
 use super::Profile;
 use crate::error::Result;
 use crate::integrator::Integrator;
-use crate::output::checkpoint;
+use crate::output::{checkpoint, RunSummary};
 use crate::params::IntegratorKind;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -66,10 +66,14 @@ impl RunCost {
     }
 }
 
-/// Particle-evaluations per CPU-second (per thread) of a finished run.
-fn rate_of(r: &RunResult) -> Option<f64> {
-    let s = &r.summary;
-    (s.wall_s > 0.0 && s.particle_steps_per_s > 0.0).then(|| s.particle_steps_per_s * evaluations_per_step(s.solver.integrator) / s.threads.max(1) as f64)
+/// CPU time of a finished run [s]: its wall time × its threads.
+fn cpu_seconds(s: &RunSummary) -> f64 {
+    s.wall_s * s.threads.max(1) as f64
+}
+
+/// Particle-evaluations of a finished run (its relaxation included).
+fn evaluations_done(s: &RunSummary) -> f64 {
+    s.particle_steps_per_s * s.wall_s * evaluations_per_step(s.solver.integrator)
 }
 
 /// One run's estimate (builds its set-up and takes one step).
@@ -92,7 +96,7 @@ pub fn run_cost(plan: &RunPlan, study: &Study, profile: Profile, reuse_from: &[P
         },
     };
     let finished = here.or_else(|| import.map(|(_, r)| r.summary));
-    let done = finished.map(|s| (s.steps + s.relax.map_or(0, |x| x.steps), s.wall_s * s.threads.max(1) as f64));
+    let done = finished.map(|s| (s.steps + s.relax.map_or(0, |x| x.steps), cpu_seconds(&s)));
     Ok(RunCost {
         study: study.name().to_string(),
         run: plan.name.clone(),
@@ -118,11 +122,8 @@ pub fn study_rate(study: &str, dirs: &[&Path]) -> Option<f64> {
             let Ok(entries) = std::fs::read_dir(&runs) else { continue };
             for e in entries.flatten() {
                 let Ok(r) = RunResult::read(&e.path()) else { continue };
-                if let Some(rate) = rate_of(&r) {
-                    let c = r.summary.wall_s * r.summary.threads.max(1) as f64;
-                    work += rate * c;
-                    cpu += c;
-                }
+                work += evaluations_done(&r.summary);
+                cpu += cpu_seconds(&r.summary);
             }
         }
     }
