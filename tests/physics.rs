@@ -329,3 +329,20 @@ fn viscous_time_step_limit_damps_the_odd_even_mode() {
     let e = energy(&p);
     assert!(e < 1e-3 * e0, "kinetic energy {e:e} from {e0:e}: the viscous step is unstable");
 }
+
+/// An inviscid case (ν = 0 in both phases: artificial viscosity or none) runs: the
+/// Cleary term of a pair with ν_i = ν_j = 0 is zero, not 0/0 (it made every particle
+/// NaN at step 1), with either scheme.
+#[test]
+fn inviscid_phases_run() {
+    for scheme in ["paper", "riemann"] {
+        let scheme_set = format!("numerics.scheme=\"{scheme}\"");
+        let c = common::still_water(&["numerics.dx=0.05", "phases.water.nu=0", "phases.air.nu=0", "numerics.alpha=0.01", "time.end=0.02", &scheme_set]);
+        let dir = common::temp_dir(&format!("inviscid_{scheme}"));
+        let opts = RunOptions { vtu: false, ..RunOptions::new(dir.clone()) };
+        run_case(&c, "still_water.toml", &opts).unwrap_or_else(|e| panic!("{scheme}: {e}"));
+        let summary = twophase_sph::output::RunSummary::read(&dir).unwrap();
+        assert_eq!(summary.status, "ok", "{scheme}");
+        assert!(summary.steps > 10, "{scheme}: {} steps", summary.steps);
+    }
+}

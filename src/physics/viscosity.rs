@@ -27,7 +27,9 @@ pub struct ViscousPair {
 /// Cleary multi-viscosity Π_ij [m⁵/(kg s²)], in the units of (P_i+P_j)/(ρ_iρ_j).
 #[inline(always)]
 pub fn cleary_viscosity(form: ViscosityForm, pair: &ViscousPair, h: f64, eta2: f64) -> f64 {
-    let coef = 16.0 * pair.nu_i * pair.nu_j / (pair.nu_i * pair.rho_i + pair.nu_j * pair.rho_j);
+    // an inviscid pair (ν_i = ν_j = 0) has no viscous term, not 0/0
+    let weight = pair.nu_i * pair.rho_i + pair.nu_j * pair.rho_j;
+    let coef = if weight > 0.0 { 16.0 * pair.nu_i * pair.nu_j / weight } else { 0.0 };
     let denom = match form {
         ViscosityForm::Cleary => pair.r2 + eta2,
         ViscosityForm::Printed => h * pair.r2.sqrt().max(1e-12 * h),
@@ -58,6 +60,17 @@ mod tests {
         let pi = cleary_viscosity(ViscosityForm::Cleary, &pair, h, eta2);
         let expect = -8.0 * 1e-6 / 1000.0 * 2e-3 / (1e-4 + eta2);
         assert!((pi - expect).abs() < 1e-15 * expect.abs().max(1.0));
+    }
+
+    #[test]
+    fn inviscid_pair_has_no_viscous_term() {
+        let mut pair = ViscousPair { nu_i: 0.0, nu_j: 0.0, rho_i: 1000.0, rho_j: 1.2, v_dot_r: 2e-3, r2: 1e-4 };
+        let h = 0.013;
+        assert_eq!(cleary_viscosity(ViscosityForm::Cleary, &pair, h, 0.01 * h * h), 0.0);
+        assert_eq!(cleary_viscosity(ViscosityForm::Printed, &pair, h, 0.0), 0.0);
+        // one inviscid side: the harmonic-type mean is zero as well
+        pair.nu_j = 1e-6;
+        assert_eq!(cleary_viscosity(ViscosityForm::Cleary, &pair, h, 0.01 * h * h), 0.0);
     }
 
     #[test]
