@@ -148,6 +148,11 @@ fn curve_x_shift_must_be_finite() {
         let e = parse_study(&curve(&format!("x_shift = {v}\n")), "study.toml").expect_err("non-finite x_shift");
         assert_names(&e, "curve[0].x_shift", "finite");
     }
+    assert_eq!(parse_study(&curve("stride = 25\n"), "study.toml").unwrap().curve[0].stride, Some(25));
+    let e = parse_study(&curve("stride = 0\n"), "study.toml").expect_err("stride 0");
+    assert_names(&e, "curve[0].stride", "at least 1");
+    let e = parse_study(&curve("stride = -2\n"), "study.toml").expect_err("negative stride");
+    assert!(e.to_string().contains("stride"), "{e}");
 }
 
 #[test]

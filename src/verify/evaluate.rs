@@ -68,15 +68,18 @@ pub fn ref_columns(refs: &RefData, file: &str, x: &str, y: &str) -> (Vec<f64>, V
 }
 
 /// A curve reference's points on the run's time axis, in seconds: the points with
-/// x in (`x_min`, `x_max`] (the reference's own, unshifted x), at x − `x_shift`, divided by
-/// the run's `x_scale` (when given). A point whose shifted time is below 0 keeps
-/// it and so falls outside every run's time span (skipped by the norms).
+/// x in (`x_min`, `x_max`] (the reference's own, unshifted x), every `stride`-th of
+/// them from the first, at x − `x_shift`, divided by the run's `x_scale` (when given).
+/// A point whose shifted time is below 0 keeps it and so falls outside every run's
+/// time span (skipped by the norms).
 pub fn curve_points(c: &CurveReference, refs: &RefData, scales: &std::collections::BTreeMap<String, f64>) -> (Vec<f64>, Vec<f64>) {
     let (xs, ys) = ref_columns(refs, &c.file, &c.x, &c.y);
     let div = c.x_scale.as_ref().map_or(1.0, |s| scales.get(s).copied().unwrap_or(f64::NAN));
+    let stride = c.stride.unwrap_or(1).max(1);
     xs.into_iter()
         .zip(ys)
         .filter(|(x, _)| c.x_max.is_none_or(|m| *x <= m) && c.x_min.is_none_or(|m| *x > m))
+        .step_by(stride)
         .map(|(x, y)| ((x - c.x_shift) / div, y))
         .unzip()
 }
@@ -381,5 +384,17 @@ mod tests {
         let (xs, _) = curve_points(&c, &refs, &scales);
         // (0.6, 0.1) is at x_min itself: out; 1.0, 1.8, 2.2 stay (x_max = 2.2 inclusive)
         assert_eq!(xs, vec![0.5, 0.9, 1.1]);
+    }
+
+    #[test]
+    fn stride_keeps_every_kth_point_in_range_from_the_first() {
+        let (mut c, refs, scales) = shifted_case(0.0);
+        c.stride = Some(2);
+        // in range (x ≤ 2.2): 0.2, 0.6, 1.0, 1.8, 2.2; every second from the first
+        let (xs, ys) = curve_points(&c, &refs, &scales);
+        assert_eq!(xs, vec![0.1, 0.5, 1.1]);
+        assert_eq!(ys, vec![99.0, 0.3, 0.9]);
+        c.stride = Some(1);
+        assert_eq!(curve_points(&c, &refs, &scales).0.len(), 5);
     }
 }

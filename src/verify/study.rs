@@ -38,6 +38,7 @@
 //! # x_min = 0.0                         # only reference points with x > 0 (strictly; unshifted x)
 //! # x_shift = 0.175                     # release delay in x's unit (default 0): point (x, y) is
 //! #                                     # compared with the run at x − 0.175 (run time shifted +0.175)
+//! # stride = 25                         # every 25th of the points left, from the first (default 1)
 //!
 //! [[bound]]                            # metric op value × times
 //! metric = "max_speed_end"
@@ -223,6 +224,12 @@ pub struct CurveReference {
     /// plots draw the reference at x − x_shift and every label states the shift.
     #[serde(default)]
     pub x_shift: f64,
+    /// Use every `stride`-th of the reference points left by `x_min`/`x_max`, from the
+    /// first (default 1: all): a densely sampled reference series (the Hysing
+    /// benchmark's 2102 times) then gives norms, plots and the paper-vs-code table
+    /// on a few dozen times instead of thousands.
+    #[serde(default)]
+    pub stride: Option<usize>,
 }
 
 impl CurveReference {

@@ -221,6 +221,9 @@ fn check_references(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<
         if !c.x_shift.is_finite() {
             return Err(err(file, format!("{field}.x_shift"), "must be finite (a shift in the reference's x unit)"));
         }
+        if c.stride == Some(0) {
+            return Err(err(file, format!("{field}.stride"), "must be at least 1 (every stride-th reference point is used)"));
+        }
         let scales: Vec<&str> = kind.scales().iter().map(|m| m.name).collect();
         if let Some(s) = &c.x_scale {
             if !scales.contains(&s.as_str()) {
