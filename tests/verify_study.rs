@@ -135,7 +135,7 @@ fn names_axes_metrics_and_scales_are_checked() {
 }
 
 #[test]
-fn curve_x_shift_must_be_finite() {
+fn curve_x_shift_must_be_finite_and_stride_at_least_1() {
     let curve = |shift: &str| {
         format!(
             "{GOOD}[[curve]]\nname = \"err\"\nmetric = \"mean_error_26\"\nfile = \"zamanipour_2017_table2.csv\"\nx = \"t_s\"\ny = \"grenier_et_al_percent\"\nlabel = \"Table 2\"\n{shift}"
