@@ -122,8 +122,11 @@ pub fn study_rate(study: &str, dirs: &[&Path]) -> Option<f64> {
             let Ok(entries) = std::fs::read_dir(&runs) else { continue };
             for e in entries.flatten() {
                 let Ok(r) = RunResult::read(&e.path()) else { continue };
-                work += evaluations_done(&r.summary);
-                cpu += cpu_seconds(&r.summary);
+                // a run that records no throughput adds no work: its CPU time would only dilute the rate
+                if r.summary.wall_s > 0.0 && r.summary.particle_steps_per_s > 0.0 {
+                    work += evaluations_done(&r.summary);
+                    cpu += cpu_seconds(&r.summary);
+                }
             }
         }
     }
