@@ -67,7 +67,7 @@ fn write_job(dir: &Path, job: &Job) -> Result<()> {
     let cols: Vec<ExtraColumn> = job.extra.iter().map(|c| ExtraColumn { header: c.header, name: c.name, values: &c.values }).collect();
     write_atomic(&dir.join(frame_name(job.index, "csv")), frame_csv_with(&job.particles, &cols).as_bytes())?;
     if let Some((pvd, (_, vtu))) = job.pvd.as_ref().and_then(|e| Some((e, e.last()?))) {
-        write_atomic(&dir.join(vtu), vtu_document(&job.particles, &cols).as_bytes())?;
+        write_atomic(&dir.join(vtu), &vtu_document(&job.particles, &cols))?;
         write_atomic(&dir.join("frames.pvd"), pvd_document(pvd).as_bytes())?;
     }
     Ok(())
