@@ -22,7 +22,7 @@ pub fn push_exp(s: &mut String, v: f64) {
         None => (false, text),
     };
     let (mantissa, exp) = match text.split_once('e') {
-        Some((m, e)) => (m, e.parse::<i32>().unwrap_or(0)),
+        Some((m, e)) => (m, parse_exponent(e)),
         None => (text, 0),
     };
     // the mantissa's digits and how many stand before its point
@@ -49,10 +49,34 @@ pub fn push_exp(s: &mut String, v: f64) {
     if n > 1 {
         s.push('.');
         // ASCII digits
-        s.push_str(std::str::from_utf8(&d[1..n]).unwrap_or(""));
+        s.extend(d[1..n].iter().map(|&c| c as char));
     }
-    use std::fmt::Write;
-    let _ = write!(s, "e{}", before - 1 + exp);
+    s.push('e');
+    push_int(s, before - 1 + exp);
+}
+
+/// ryu's exponent digits (`-5`, `17`) as an integer.
+fn parse_exponent(e: &str) -> i32 {
+    let (sign, digits) = match e.strip_prefix('-') {
+        Some(d) => (-1, d),
+        None => (1, e),
+    };
+    sign * digits.bytes().fold(0i32, |acc, c| 10 * acc + (c - b'0') as i32)
+}
+
+/// Append a decimal exponent (|e| < 1000) as `{}` would.
+fn push_int(s: &mut String, e: i32) {
+    if e < 0 {
+        s.push('-');
+    }
+    let u = e.unsigned_abs();
+    if u >= 100 {
+        s.push((b'0' + (u / 100) as u8) as char);
+    }
+    if u >= 10 {
+        s.push((b'0' + (u / 10 % 10) as u8) as char);
+    }
+    s.push((b'0' + (u % 10) as u8) as char);
 }
 
 #[cfg(test)]
