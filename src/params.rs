@@ -315,6 +315,11 @@ pub struct SolverParams {
     /// 2017); absent (1) in a run.json written before it existed.
     #[serde(default = "unit_scale")]
     pub riemann_diffusion: f64,
+    /// Remove the CSF force's share of the equilibrium pressure difference from
+    /// the Riemann density diffusion within a phase (`physics::riemann`). Default
+    /// false; absent (false) in a run.json written before it existed.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub riemann_diffusion_csf: bool,
     /// Time integrator. Default `Epec`; absent in a run.json written before it existed.
     #[serde(default, skip_serializing_if = "IntegratorKind::is_epec")]
     pub integrator: IntegratorKind,

@@ -242,6 +242,9 @@ fn new_numerics_options_are_checked() {
     assert_names(&err(BASE, &["numerics.scheme=riemann", "numerics.chi=0", "numerics.riemann_diffusion=2"]), "numerics.riemann_diffusion", &["[0, 1]"]);
     // κ_d has no meaning for the paper's scheme
     assert_names(&err(BASE, &["numerics.riemann_diffusion=0"]), "numerics.riemann_diffusion", &["riemann"]);
+    // so has the CSF share of the Riemann diffusion, and it is a boolean
+    assert_names(&err(BASE, &["numerics.riemann_diffusion_csf=true"]), "numerics.riemann_diffusion_csf", &["riemann"]);
+    assert_names(&err(BASE, &["numerics.scheme=riemann", "numerics.chi=0", "numerics.riemann_diffusion_csf=1.5"]), "numerics.riemann_diffusion_csf", &[]);
     assert_names(&err(BASE, &["numerics.integrator=rk4"]), "numerics.integrator", &["epec", "pec"]);
 }
 

@@ -311,6 +311,13 @@ pub struct Numerics {
     /// off. Read only with `scheme = "riemann"`.
     #[serde(default = "crate::params::unit_scale", skip_serializing_if = "is_unit")]
     pub riemann_diffusion: f64,
+    /// Also remove the CSF force's share of the equilibrium pressure difference
+    /// from that term within a phase, as the hydrostatic share is (∇p = ρ a_CSF at
+    /// rest; `physics::riemann`). Default false (Zhang et al. 2017's diffusion,
+    /// which leaks a drop's Laplace jump: `docs/FINDINGS.md`). Read only with
+    /// `scheme = "riemann"` and σ > 0.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub riemann_diffusion_csf: bool,
     /// "epec" (default: the paper's predictor–corrector, the predictor from
     /// rate(φ^n), two evaluations per step) or "pec" (PySPH's default: the
     /// predictor from the previous step's rate(φ^{n−½}), one evaluation per step).

@@ -257,6 +257,7 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
         continuity: n.continuity,
         scheme: n.scheme,
         riemann_diffusion: n.riemann_diffusion,
+        riemann_diffusion_csf: n.riemann_diffusion_csf,
         integrator: n.integrator,
         wall_model: n.wall_model,
         wall: WallParams {

@@ -123,6 +123,9 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
     check(n.riemann_diffusion == 1.0 || n.scheme == crate::params::SchemeKind::Riemann, file, "numerics.riemann_diffusion", || {
         "applies to scheme = \"riemann\" only (the paper's scheme has no density diffusion in u*)".to_string()
     })?;
+    check(!n.riemann_diffusion_csf || n.scheme == crate::params::SchemeKind::Riemann, file, "numerics.riemann_diffusion_csf", || {
+        "applies to scheme = \"riemann\" only (the paper's scheme has no density diffusion in u*)".to_string()
+    })?;
     check(n.artificial_stress.is_finite() && (0.0..=1.0).contains(&n.artificial_stress), file, "numerics.artificial_stress", || {
         format!("{} must be in [0, 1] (Monaghan's ε; 0.2 is his value)", n.artificial_stress)
     })?;

@@ -329,6 +329,7 @@ pub(crate) mod tests {
             xsph: 0.0,
             artificial_stress: 0.0,
             riemann_diffusion: 1.0,
+            riemann_diffusion_csf: false,
             integrator: Default::default(),
             continuity: ContinuityForm::Volume,
             scheme: Default::default(),

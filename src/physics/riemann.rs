@@ -28,7 +28,9 @@
 //! it a resting column's density diffuses towards a linear pressure through the
 //! interface) and is left out between phases, where the hydrostatic difference
 //! depends on the unknown interface height. `numerics.riemann_diffusion` = κ_d
-//! scales it (1 by default, 0 off).
+//! scales it (1 by default, 0 off). With `numerics.riemann_diffusion_csf` the CSF
+//! force's share is removed too: at rest ∇p = ρg + f_CSF, so within a phase
+//! (p_L − p_R)_d = p_i − p_j − (ρ̄ g + ½(f_i + f_j))·r_ij, f = ρ a_CSF (eq. 20), g = (0, −g).
 //!
 //! With `numerics.chi` > 0 the paper's interface term (8) is added between phases
 //! in the same form as in the paper's pair: R_ij = χ(ρ_l−ρ_g)/(ρ_l+ρ_g) times the
@@ -40,6 +42,7 @@ use crate::params::{PhaseConstants, SolverParams};
 use crate::physics::interface_pressure::interface_pressure;
 use crate::physics::momentum::{bracket_with, BracketContext};
 use crate::physics::pair::{Fields, Own, Pair, PairCore, Sums};
+use crate::physics::surface_tension::Csf;
 use crate::physics::viscosity::ViscousPair;
 
 /// η of the limiter β = min(η max(u_L − u_R, 0)/c̄, 1) (Zhang et al. 2017, eq. 19).
@@ -93,12 +96,32 @@ pub struct RiemannPair {
     pub gravity: f64,
     /// κ_d [-] multiplying (p_L − p_R)_d (`numerics.riemann_diffusion`).
     pub diffusion: f64,
+    /// The CSF force whose equilibrium share is removed from (p_L − p_R)_d
+    /// (`numerics.riemann_diffusion_csf` with σ > 0; None otherwise).
+    pub csf_share: Option<Csf>,
     pub phases: [PhaseConstants; 2],
 }
 
 impl RiemannPair {
     pub fn new(params: &SolverParams) -> Self {
-        Self { bracket: BracketContext::new(params), background_pressure: params.background_pressure, gravity: params.gravity, diffusion: params.riemann_diffusion, phases: params.phases }
+        let csf_share = if params.riemann_diffusion_csf { Csf::from_params(params) } else { None };
+        Self { bracket: BracketContext::new(params), background_pressure: params.background_pressure, gravity: params.gravity, diffusion: params.riemann_diffusion, csf_share, phases: params.phases }
+    }
+
+    /// (p_L − p_R)_d within a phase: p_i − p_j less the equilibrium difference of
+    /// gravity and, with [`Self::csf_share`], of the CSF force density.
+    #[inline(always)]
+    fn diffused_difference(&self, i: &Own, j: &Pair, f: &Fields) -> f64 {
+        let rho_bar = 0.5 * (i.rho + j.rho);
+        let dp = i.p - j.p + rho_bar * self.gravity * j.rz;
+        match (self.csf_share, f.interface) {
+            (Some(csf), Some(fields)) => {
+                let (ax_i, az_i) = csf.acceleration(fields, i.i, i.rho);
+                let (ax_j, az_j) = csf.acceleration(fields, j.j, j.rho);
+                dp - 0.5 * ((i.rho * ax_i + j.rho * ax_j) * j.rx + (i.rho * az_i + j.rho * az_j) * j.rz)
+            }
+            _ => dp,
+        }
     }
 }
 
@@ -109,8 +132,7 @@ impl PairCore for RiemannPair {
         // along d = −r_ij/r: d·∇_iW = −F r
         let r = j.r2.sqrt();
         let (dx, dz) = (-j.rx / r, -j.rz / r);
-        let rho_bar = 0.5 * (i.rho + j.rho);
-        let dp = if j.same { self.diffusion * (i.p - j.p + rho_bar * self.gravity * j.rz) } else { 0.0 };
+        let dp = if j.same { self.diffusion * self.diffused_difference(i, j, f) } else { 0.0 };
         let (ki, kj) = (&self.phases[i.phase], &self.phases[j.phase]);
         let l = Side { rho: i.rho, c: i.c, u: i.vx * dx + i.vz * dz, p: i.p };
         let rr = Side { rho: j.rho, c: f.sound(j.j, j.rho, kj), u: f.p.vx[j.j] * dx + f.p.vz[j.j] * dz, p: j.p };
@@ -124,7 +146,8 @@ impl PairCore for RiemannPair {
 
     fn describe(&self) -> String {
         format!(
-            "Riemann pair (Zhang, Hu & Adams 2017; Rezavand, Zhang & Hu 2020): p*, u* of the two-phase acoustic Riemann problem, limiter η = {LIMITER_ETA}, hydrostatic part removed within a phase{}; {}{}; P_b = {} Pa",
+            "Riemann pair (Zhang, Hu & Adams 2017; Rezavand, Zhang & Hu 2020): p*, u* of the two-phase acoustic Riemann problem, limiter η = {LIMITER_ETA}, hydrostatic part removed within a phase{}{}; {}{}; P_b = {} Pa",
+            if self.csf_share.is_some() { ", and the CSF force's share" } else { "" },
             if self.diffusion != 1.0 { format!(", scaled by κ_d = {}", self.diffusion) } else { String::new() },
             self.bracket.describe(),
             if self.bracket.chi_coef != 0.0 { format!("; the χ interface term (8) on 2(p* + P_b)/(ρ_iρ_j), χ(ρ_l−ρ_g)/(ρ_l+ρ_g) = {}", self.bracket.chi_coef) } else { String::new() },
@@ -200,5 +223,41 @@ mod tests {
         assert!((half.0 - 0.5 * full.0).abs() < 1e-12 * full.0.abs());
         // the momentum bracket does not depend on it
         assert_eq!(full.1, off.1);
+    }
+
+    #[test]
+    fn the_csf_share_leaves_a_pressure_step_that_balances_the_csf_force_undiffused() {
+        use crate::particles::{Particles, Phase};
+        use crate::physics::surface_tension::InterfaceFields;
+        let mut params = crate::physics::generalized_wall::tests::params();
+        params.scheme = crate::params::SchemeKind::Riemann;
+        params.chi = 0.0;
+        params.surface_tension.sigma = 1.0;
+        let dx = params.dx;
+        // two water particles at rest along x in a CSF force density f = −σκn
+        // (κ = 20 1/m, n = (50, 0) 1/m: f = (−1000, 0) N/m³), whose pressures
+        // differ as at rest, p_i − p_j = f·r_ij with r_ij = (−dx, 0)
+        let mut p = Particles::default();
+        p.push_fluid(0.0, 0.0, 1000.0, 1000.0 * dx * dx, Phase::Water);
+        p.push_fluid(dx, 0.0, 1000.0, 1000.0 * dx * dx, Phase::Water);
+        p.p[1] = 100.0;
+        p.p[0] = p.p[1] + (-1000.0) * (-dx);
+        let interface = InterfaceFields { colour: vec![1.0; 2], nx: vec![50.0; 2], nz: vec![0.0; 2], nhx: vec![1.0; 2], nhz: vec![0.0; 2], flag: vec![true; 2], kappa: vec![20.0; 2] };
+        let volume = [dx * dx, dx * dx];
+        let fields = Fields { p: &p, volume: &volume, sound: &[], conc_norm: &[], interface: Some(&interface), density_gradient: &[] };
+        let grad = crate::kernel::GradFactor::new(params.h);
+        let own = fields.own(0, &params.phases);
+        let pair = fields.pair(&own, 1, &grad, 4.0 * params.h * params.h);
+        let rates = |share: bool| {
+            let core = RiemannPair::new(&crate::params::SolverParams { riemann_diffusion_csf: share, ..params });
+            let mut s = Sums::default();
+            let b = core.bracket(&own, &pair, &fields, &mut s);
+            (s.drho, b)
+        };
+        let (plain, shared) = (rates(false), rates(true));
+        // Zhang et al.'s diffusion moves density down the step; with the share removed it does not
+        assert!(plain.0 < 0.0, "{plain:?}");
+        assert!(shared.0.abs() < 1e-9 * plain.0.abs(), "{shared:?} against {plain:?}");
+        assert_eq!(plain.1, shared.1);
     }
 }

@@ -66,7 +66,7 @@ pub fn param_pairs(s: &RunSummary) -> Vec<(String, String)> {
         ("delta_form".into(), if p.delta > 0.0 { enum_name(&p.delta_form) } else { "-".into() }),
         ("xsph [-]".into(), format!("{}", p.xsph)),
         ("artificial_stress [-]".into(), format!("{}", p.artificial_stress)),
-        ("riemann_diffusion [-]".into(), format!("{}", p.riemann_diffusion)),
+        ("riemann_diffusion [-]".into(), format!("{}{}", p.riemann_diffusion, if p.riemann_diffusion_csf { ", CSF share removed" } else { "" })),
         ("shepard_period [steps]".into(), format!("{}", p.shepard_period)),
         ("shepard_form".into(), enum_name(&p.shepard_form)),
         ("cfl [-]".into(), format!("{}", p.cfl)),
