@@ -120,12 +120,14 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
     check(n.riemann_diffusion.is_finite() && (0.0..=1.0).contains(&n.riemann_diffusion), file, "numerics.riemann_diffusion", || {
         format!("{} must be in [0, 1] (1: the Riemann scheme's density diffusion as Zhang et al. 2017, 0: off)", n.riemann_diffusion)
     })?;
-    check(n.riemann_diffusion == 1.0 || n.scheme == crate::params::SchemeKind::Riemann, file, "numerics.riemann_diffusion", || {
-        "applies to scheme = \"riemann\" only (the paper's scheme has no density diffusion in u*)".to_string()
-    })?;
-    check(!n.riemann_diffusion_csf || n.scheme == crate::params::SchemeKind::Riemann, file, "numerics.riemann_diffusion_csf", || {
-        "applies to scheme = \"riemann\" only (the paper's scheme has no density diffusion in u*)".to_string()
-    })?;
+    // the options of the Riemann scheme's density diffusion, set away from their defaults
+    let riemann_only = |set: bool, field: &str| {
+        check(!set || n.scheme == crate::params::SchemeKind::Riemann, file, field, || {
+            "applies to scheme = \"riemann\" only (the paper's scheme has no density diffusion in u*)".to_string()
+        })
+    };
+    riemann_only(n.riemann_diffusion != 1.0, "numerics.riemann_diffusion")?;
+    riemann_only(n.riemann_diffusion_csf, "numerics.riemann_diffusion_csf")?;
     check(n.artificial_stress.is_finite() && (0.0..=1.0).contains(&n.artificial_stress), file, "numerics.artificial_stress", || {
         format!("{} must be in [0, 1] (Monaghan's ε; 0.2 is his value)", n.artificial_stress)
     })?;

@@ -55,7 +55,12 @@ impl Appended {
 /// concentration C [kg/m³], then the extra columns.
 pub fn vtu_document(p: &Particles, extra: &[super::columns::ExtraColumn]) -> Vec<u8> {
     let n = p.len();
-    let mut a = Appended { xml: String::with_capacity(2048), data: Vec::with_capacity(n * (8 * (11 + extra.len()) + 17) + 16 * (10 + extra.len())) };
+    // per point: velocity and position (3 Float64 each), density, pressure,
+    // concentration and the extra columns (Float64), phase (Int32), connectivity
+    // and offset (Int64), type (UInt8); each array's UInt64 byte count
+    let point_bytes = 8 * (3 + 3 + 3 + extra.len()) + 4 + 8 * 2 + 1;
+    let arrays = 10 + extra.len();
+    let mut a = Appended { xml: String::with_capacity(2048), data: Vec::with_capacity(n * point_bytes + 8 * arrays) };
     a.xml.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<UnstructuredGrid>\n");
     let _ = writeln!(a.xml, "<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">");
     a.xml.push_str("<PointData Scalars=\"pressure\" Vectors=\"velocity\">\n");

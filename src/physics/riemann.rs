@@ -193,30 +193,40 @@ mod tests {
         assert!((s2.p - s.p).abs() < 1e-9 && (s2.u + s.u).abs() < 1e-12);
     }
 
-    #[test]
-    fn kappa_d_scales_only_the_density_diffusion() {
-        use crate::particles::{Particles, Phase};
+    /// The Riemann scheme's parameters for the pair tests (χ = 0).
+    fn riemann_params() -> SolverParams {
         let mut params = crate::physics::generalized_wall::tests::params();
         params.scheme = crate::params::SchemeKind::Riemann;
         params.chi = 0.0;
+        params
+    }
+
+    /// Two water particles at rest, i at the origin and j at (Δx, 0), with
+    /// pressures `p_i`, `p_j`: the density rate and the momentum bracket of i's
+    /// pair with j under `params`.
+    fn resting_water_pair(params: &SolverParams, p_i: f64, p_j: f64, interface: Option<&crate::physics::surface_tension::InterfaceFields>) -> (f64, f64) {
+        use crate::particles::{Particles, Phase};
         let dx = params.dx;
-        // two water particles at rest side by side, i at 200 Pa more than j
         let mut p = Particles::default();
         p.push_fluid(0.0, 0.0, 1000.0, 1000.0 * dx * dx, Phase::Water);
         p.push_fluid(dx, 0.0, 1000.0, 1000.0 * dx * dx, Phase::Water);
-        p.p[0] = 300.0;
-        p.p[1] = 100.0;
+        p.p[0] = p_i;
+        p.p[1] = p_j;
         let volume = [dx * dx, dx * dx];
-        let fields = Fields { p: &p, volume: &volume, sound: &[], conc_norm: &[], interface: None, density_gradient: &[] };
+        let fields = Fields { p: &p, volume: &volume, sound: &[], conc_norm: &[], interface, density_gradient: &[] };
         let grad = crate::kernel::GradFactor::new(params.h);
         let own = fields.own(0, &params.phases);
         let pair = fields.pair(&own, 1, &grad, 4.0 * params.h * params.h);
-        let rates = |kappa: f64| {
-            let core = RiemannPair::new(&crate::params::SolverParams { riemann_diffusion: kappa, ..params });
-            let mut s = Sums::default();
-            let b = core.bracket(&own, &pair, &fields, &mut s);
-            (s.drho, b)
-        };
+        let mut s = Sums::default();
+        let b = RiemannPair::new(params).bracket(&own, &pair, &fields, &mut s);
+        (s.drho, b)
+    }
+
+    #[test]
+    fn kappa_d_scales_only_the_density_diffusion() {
+        let params = riemann_params();
+        // i at 200 Pa more than j
+        let rates = |kappa: f64| resting_water_pair(&SolverParams { riemann_diffusion: kappa, ..params }, 300.0, 100.0, None);
         let (full, half, off) = (rates(1.0), rates(0.5), rates(0.0));
         // at rest the density rate is the diffusion alone: the higher pressure loses density
         assert!(full.0 < 0.0 && off.0 == 0.0, "{full:?} {off:?}");
@@ -227,33 +237,16 @@ mod tests {
 
     #[test]
     fn the_csf_share_leaves_a_pressure_step_that_balances_the_csf_force_undiffused() {
-        use crate::particles::{Particles, Phase};
         use crate::physics::surface_tension::InterfaceFields;
-        let mut params = crate::physics::generalized_wall::tests::params();
-        params.scheme = crate::params::SchemeKind::Riemann;
-        params.chi = 0.0;
+        let mut params = riemann_params();
         params.surface_tension.sigma = 1.0;
-        let dx = params.dx;
-        // two water particles at rest along x in a CSF force density f = −σκn
-        // (κ = 20 1/m, n = (50, 0) 1/m: f = (−1000, 0) N/m³), whose pressures
-        // differ as at rest, p_i − p_j = f·r_ij with r_ij = (−dx, 0)
-        let mut p = Particles::default();
-        p.push_fluid(0.0, 0.0, 1000.0, 1000.0 * dx * dx, Phase::Water);
-        p.push_fluid(dx, 0.0, 1000.0, 1000.0 * dx * dx, Phase::Water);
-        p.p[1] = 100.0;
-        p.p[0] = p.p[1] + (-1000.0) * (-dx);
+        // a CSF force density f = −σκn (κ = 20 1/m, n = (50, 0) 1/m: f = (−1000, 0)
+        // N/m³), and pressures that differ as at rest, p_i − p_j = f·r_ij with
+        // r_ij = (−Δx, 0)
         let interface = InterfaceFields { colour: vec![1.0; 2], nx: vec![50.0; 2], nz: vec![0.0; 2], nhx: vec![1.0; 2], nhz: vec![0.0; 2], flag: vec![true; 2], kappa: vec![20.0; 2] };
-        let volume = [dx * dx, dx * dx];
-        let fields = Fields { p: &p, volume: &volume, sound: &[], conc_norm: &[], interface: Some(&interface), density_gradient: &[] };
-        let grad = crate::kernel::GradFactor::new(params.h);
-        let own = fields.own(0, &params.phases);
-        let pair = fields.pair(&own, 1, &grad, 4.0 * params.h * params.h);
-        let rates = |share: bool| {
-            let core = RiemannPair::new(&crate::params::SolverParams { riemann_diffusion_csf: share, ..params });
-            let mut s = Sums::default();
-            let b = core.bracket(&own, &pair, &fields, &mut s);
-            (s.drho, b)
-        };
+        let p_j = 100.0;
+        let p_i = p_j + (-1000.0) * (-params.dx);
+        let rates = |share: bool| resting_water_pair(&SolverParams { riemann_diffusion_csf: share, ..params }, p_i, p_j, Some(&interface));
         let (plain, shared) = (rates(false), rates(true));
         // Zhang et al.'s diffusion moves density down the step; with the share removed it does not
         assert!(plain.0 < 0.0, "{plain:?}");
