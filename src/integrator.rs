@@ -21,13 +21,16 @@ use crate::neighbours::{NeighbourList, NeighbourState, PairKernel};
 use crate::params::{IntegratorKind, SolverParams, WallModel};
 use crate::particles::{permute, Particles, ReorderScratch};
 use crate::physics::generalized_wall::GeneralizedWalls;
-use crate::physics::eos::tait_pressure;
+use crate::physics::eos::{sound_speed, tait_pressure};
 use crate::physics::shepard::density_filter;
 use crate::physics::surface_tension::{InterfaceFields, Pairs};
 use crate::scheme::Scheme;
 use crate::symmetric_pass::PairBuffer;
-use crate::rates::{concentration_norms, density_gradients, evaluate_with, needs_kernel_values, needs_pair_kernel, particle_fields, AuxFields, Rate};
-use crate::timestep::{time_step, TimeStep};
+use crate::rates::{concentration_norms, density_gradients, evaluate_with, needs_kernel_values, needs_pair_kernel, needs_sound_speeds, particle_fields, AuxFields, Rate};
+use crate::case::schema::Domain;
+use crate::params::PhaseConstants;
+use crate::state_check::state_passes;
+use crate::timestep::{from_limits, time_step, ParticleLimits, TimeStep};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -57,6 +60,77 @@ pub struct IntegratorState {
 
 fn first_build() -> u64 {
     1
+}
+
+/// What a stage computes on its way besides φ and the pressures, for what
+/// follows it: with `fields` the volumes m_i/ρ_i and, with `sound`, the sound
+/// speeds c_i of the next evaluation (`rates::particle_fields`'s values); with
+/// `limits` the next step's per-particle Δt limits ("pec": from the rates it
+/// stepped with, as `timestep::time_step` computes them); with `domain` the state
+/// check of `state_check`. Each saves a pass over the particles, and the wait
+/// that ends it.
+#[derive(Debug, Clone, Copy)]
+struct StageOutputs {
+    fields: bool,
+    sound: bool,
+    limits: bool,
+    domain: Option<Domain>,
+    /// Kernel length h [m] (of the Δt limits).
+    h: f64,
+}
+
+/// One particle as a stage left it: mass m [kg/m], (x, z, vx, vz, ρ, C), whether
+/// it moved beyond half the skin, and the sound speed of the evaluation whose
+/// rates moved it (None: that evaluation computed none).
+#[derive(Debug, Clone, Copy)]
+struct Staged {
+    m: f64,
+    vals: [f64; 6],
+    moved: bool,
+    c_eval: Option<f64>,
+}
+
+impl StageOutputs {
+    /// One particle's pressure (24) and, as asked, volume and sound speed from
+    /// its new density into (p, V, c), and its report: its state check and,
+    /// with `limits`, its Δt limits from its rates `r` (the sound speed its
+    /// evaluation's, or computed from ρ, as `timestep::time_step` takes it).
+    #[inline(always)]
+    fn particle(&self, out: (&mut f64, &mut f64, &mut f64), k: &PhaseConstants, st: Staged, r: &Rate) -> StageReport {
+        let (p, v, c) = out;
+        let Staged { m, vals, moved, c_eval } = st;
+        let [x, z, vx, vz, rho, conc] = vals;
+        *p = tait_pressure(rho, k);
+        if self.fields {
+            *v = m / rho;
+            if self.sound {
+                *c = sound_speed(rho, k);
+            }
+        }
+        let passed = self.domain.as_ref().is_some_and(|d| state_passes([x, z, vx, vz, rho, *p, conc], d));
+        let limits = if self.limits { ParticleLimits::of(self.h, c_eval.unwrap_or_else(|| sound_speed(rho, k)), r) } else { ParticleLimits::NONE };
+        StageReport { moved, passed, limits }
+    }
+}
+
+/// What a stage found over all particles (combined exactly: independent of how
+/// a parallel reduction groups the particles).
+#[derive(Debug, Clone, Copy)]
+struct StageReport {
+    /// Some particle moved beyond half the skin since the last list build.
+    moved: bool,
+    /// Every particle passed the state check (false when none was made).
+    passed: bool,
+    /// The minima of the per-particle Δt limits (when asked).
+    limits: ParticleLimits,
+}
+
+impl StageReport {
+    const EMPTY: Self = Self { moved: false, passed: true, limits: ParticleLimits::NONE };
+
+    fn join(self, o: Self) -> Self {
+        Self { moved: self.moved | o.moved, passed: self.passed & o.passed, limits: self.limits.min(o.limits) }
+    }
 }
 
 /// Skin of the neighbour list as a fraction of h.
@@ -96,6 +170,19 @@ pub struct Integrator {
     pub sound: Vec<f64>,
     /// Fluid volumes m_i/ρ_i of the last evaluation [m²].
     pub volume: Vec<f64>,
+    /// Whether `p.p`, `volume` and `sound` hold the per-particle fields of the
+    /// present densities, written by the stage that set them
+    /// (`rates::particle_fields`'s values), so that the next evaluation in
+    /// [`Self::advance`] skips that pass.
+    fields_fresh: bool,
+    /// The per-particle Δt limits of the next step, found by the last stage
+    /// ("pec"; None: computed at the next step).
+    next_limits: Option<ParticleLimits>,
+    /// The domain the stages check the state against ([`Self::watch_domain`]).
+    domain: Option<Domain>,
+    /// Whether every fluid particle passed the state check at the end of the
+    /// last step ([`Self::last_step_passed`]).
+    state_passed: bool,
     /// Kernel values of every neighbour pair of the last evaluation.
     pub kernel: PairKernel,
     /// The terms of an evaluation, resolved from the parameters (again only when
@@ -145,6 +232,10 @@ impl Integrator {
             density_gradient: Vec::new(),
             sound: Vec::new(),
             volume: Vec::new(),
+            fields_fresh: false,
+            next_limits: None,
+            domain: None,
+            state_passed: false,
             kernel: PairKernel::default(),
             scheme,
             reorder_builds: REORDER_BUILDS,
@@ -193,12 +284,24 @@ impl Integrator {
     /// Evaluate rates at the current state (refreshing pressures, lists and, with
     /// the Adami wall model, the dummy-particle pressures, before the force pass).
     pub fn eval(&mut self, p: &mut Particles, params: &SolverParams) {
+        // `p` may have changed since the last stage
+        self.forget_stage_fields();
+        self.evaluate(p, params);
+    }
+
+    /// [`Self::eval`] taking what the last stage computed on its way (the skin
+    /// test and, when fresh, the per-particle fields) instead of a pass of its
+    /// own; returns the minima of the per-particle Δt limits at this state.
+    fn evaluate(&mut self, p: &mut Particles, params: &SolverParams) -> ParticleLimits {
         if self.scheme.params != *params {
             self.scheme = Scheme::resolve(params);
             self.nl.set_mirrored(crate::symmetric_pass::applies(&self.scheme));
+            self.fields_fresh = false;
         }
         self.nl.update(p);
-        particle_fields(p, params, &mut self.volume, &mut self.sound);
+        if !std::mem::take(&mut self.fields_fresh) {
+            particle_fields(p, params, &mut self.volume, &mut self.sound);
+        }
         if params.wall_model == WallModel::Adami {
             self.walls.update(p, &self.nl, params);
         }
@@ -213,9 +316,32 @@ impl Integrator {
         concentration_norms(&pairs, params, &mut self.conc_norm);
         density_gradients(&pairs, params, &mut self.density_gradient);
         let aux = AuxFields { walls: &self.walls, interface: Some(&self.interface), conc_norm: &self.conc_norm, sound: &self.sound, density_gradient: &self.density_gradient };
-        evaluate_with(&pairs, &aux, &self.scheme, &mut self.pair_buffer, &mut self.rates);
+        let limits = evaluate_with(&pairs, &aux, &self.scheme, &mut self.pair_buffer, &mut self.rates);
         self.rates_valid = true;
         self.evaluations += 1;
+        limits
+    }
+
+    /// Drop what the last stage computed for the next evaluation (the particles
+    /// changed since).
+    fn forget_stage_fields(&mut self) {
+        self.fields_fresh = false;
+        self.next_limits = None;
+        self.state_passed = false;
+        self.nl.forget_moved();
+    }
+
+    /// Check every fluid particle against `d` in the last stage of each step
+    /// ([`Self::last_step_passed`]).
+    pub fn watch_domain(&mut self, d: Domain) {
+        self.domain = Some(d);
+    }
+
+    /// Whether every fluid particle passed `state_check::check_state` against the
+    /// watched domain at the end of the last step (false when no domain is
+    /// watched or the step made no check: run `check_state` then).
+    pub fn last_step_passed(&self) -> bool {
+        self.state_passed
     }
 
     /// Set the clock to t = 0, step 0 (after the relaxation) and drop the rates
@@ -224,16 +350,24 @@ impl Integrator {
         self.t = 0.0;
         self.step = 0;
         self.rates_valid = false;
+        self.forget_stage_fields();
     }
 
     /// The predictor's rates and the time step from them and their evaluation's
     /// sound speeds: rate(φ^n) with "epec" (one evaluation here), the carried
     /// rate(φ^{n−½}) with "pec" (an evaluation only when none is carried).
     fn predictor_rates(&mut self, p: &mut Particles, params: &SolverParams) -> TimeStep {
-        if params.integrator != IntegratorKind::Pec || !self.rates_valid {
-            self.eval(p, params);
+        // Δt from the limits found on the way: at this state by the evaluation
+        // just made, or ("pec") by the last stage from the carried rates
+        let limits = if params.integrator != IntegratorKind::Pec || !self.rates_valid {
+            Some(self.evaluate(p, params))
+        } else {
+            self.next_limits.take()
+        };
+        match limits {
+            Some(limits) if !params.concentration.fixed_particles => from_limits(limits, params),
+            _ => time_step(p, &self.rates, &self.sound, params),
         }
-        time_step(p, &self.rates, &self.sound, params)
     }
 
     /// Advance one step, with Δt capped at `dt_cap` (to land on output times).
@@ -253,6 +387,8 @@ impl Integrator {
                 self.rho0.copy_from_slice(&p.rho[..n]);
             }
             density_filter(params.shepard_form, p, &self.nl, params.h, &mut self.scratch);
+            self.fields_fresh = false;
+            self.next_limits = None;
             if conc {
                 // keep each particle's solute C_i m_i/ρ_i: C/ρ is unchanged by the filter
                 let (rho, rho0) = (&p.rho, &self.rho0);
@@ -263,11 +399,15 @@ impl Integrator {
         let dt = ts.dt.min(dt_cap);
         let half = 0.5 * dt;
         let conc = params.concentration.active;
-        // predictor (saving φ^n on the way)
-        self.save_and_stage(p, half, conc);
-        self.eval(p, params);
-        // corrector and final: φ^{n+1} = φ^n + Δt·rate(φ^{n+½}), with the pressures
-        self.stage(p, dt, conc, params);
+        // predictor (saving φ^n on the way, with the fields of its evaluation)
+        self.save_and_stage(p, half, conc, params);
+        self.evaluate(p, params);
+        // corrector and final: φ^{n+1} = φ^n + Δt·rate(φ^{n+½}), with the pressures,
+        // the state check and the next step's first evaluation's fields ("epec")
+        // or its Δt limits ("pec", which carries this evaluation to the next step)
+        let epec = params.integrator != IntegratorKind::Pec;
+        let outs = StageOutputs { fields: epec, sound: epec && needs_sound_speeds(params), limits: !epec, domain: self.domain, h: params.h };
+        self.stage(p, dt, conc, params, outs);
         self.t += dt;
         self.step += 1;
         ts
@@ -288,6 +428,8 @@ impl Integrator {
         }
         self.nl.build(p);
         self.sorted_at = self.nl.builds;
+        self.fields_fresh = false;
+        self.next_limits = None;
     }
 
     /// C ← C^n + dt·dC/dt (the last evaluation's rates).
@@ -298,13 +440,19 @@ impl Integrator {
 
     /// φ ← φ^n + s·rate(φ) for r, v, ρ (the positions with the current
     /// velocity plus XSPH, taken before v is updated) and, with `conc`, C; then
-    /// the pressures p(ρ) (the final stage: one pass over the particles).
-    fn stage(&mut self, p: &mut Particles, s: f64, conc: bool, params: &SolverParams) {
+    /// the pressures p(ρ) and what `outs` asks (the final stage: one pass over
+    /// the particles).
+    fn stage(&mut self, p: &mut Particles, s: f64, conc: bool, params: &SolverParams, outs: StageOutputs) {
         let n = p.n_fluid;
+        self.size_field_buffers(n, &outs);
+        let Self { x0, z0, vx0, vz0, rho0, conc0, rates, volume, sound, scratch, nl, .. } = self;
+        let skin = nl.skin_test();
+        // the sound speeds are written, or read as the evaluation's
+        let (sink, c_eval): (&mut [f64], &[f64]) = if outs.sound { (&mut sound[..], &[]) } else { (&mut scratch[..], &sound[..]) };
         let state = (&mut p.x[..n], &mut p.z[..n], &mut p.vx[..n], &mut p.vz[..n], &mut p.rho[..n]);
-        let saved = (&self.x0[..], &self.z0[..], &self.vx0[..], &self.vz0[..], &self.rho0[..]);
-        let fields = (&mut p.conc[..n], &self.conc0[..], &mut p.p[..n], &p.phase[..n]);
-        (state, saved, fields, &self.rates[..]).into_par_iter().for_each(|((x, z, vx, vz, rho), (x0, z0, vx0, vz0, rho0), (c, c0, pr, ph), r)| {
+        let saved = (&x0[..], &z0[..], &vx0[..], &vz0[..], &rho0[..]);
+        let fields = (&mut p.p[..n], &mut volume[..], sink, &p.mass[..n], &p.phase[..n]);
+        let report = (state, saved, (&mut p.conc[..n], &conc0[..]), fields, &rates[..]).into_par_iter().enumerate().map(|(i, ((x, z, vx, vz, rho), (x0, z0, vx0, vz0, rho0), (c, c0), (pr, v, snd, m, ph), r))| {
             *x = x0 + s * (*vx + r.xsph_vx);
             *z = z0 + s * (*vz + r.xsph_vz);
             *vx = vx0 + s * r.ax;
@@ -313,18 +461,28 @@ impl Integrator {
             if conc {
                 *c = c0 + s * r.dconc;
             }
-            *pr = tait_pressure(*rho, &params.phases[ph.fluid_index()]);
+            let k = &params.phases[ph.fluid_index()];
+            let st = Staged { m: *m, vals: [*x, *z, *vx, *vz, *rho, *c], moved: skin.moved(i, *x, *z), c_eval: c_eval.get(i).copied() };
+            outs.particle((pr, v, snd), k, st, r)
         });
+        let report = report.reduce(|| StageReport::EMPTY, StageReport::join);
+        self.take_report(report, &outs);
     }
 
     /// Save φ^n of r, v, ρ (and, with `conc`, C), then advance them as
-    /// [`Self::stage`] does, pressures aside (the predictor: v = v^n, so the
-    /// positions advance with v^n; the next evaluation updates the pressures).
-    fn save_and_stage(&mut self, p: &mut Particles, s: f64, conc: bool) {
+    /// [`Self::stage`] does, with the fields of the evaluation that follows (the
+    /// predictor: v = v^n, so the positions advance with v^n).
+    fn save_and_stage(&mut self, p: &mut Particles, s: f64, conc: bool, params: &SolverParams) {
         let n = p.n_fluid;
+        let outs = StageOutputs { fields: true, sound: needs_sound_speeds(params), limits: false, domain: None, h: params.h };
+        self.size_field_buffers(n, &outs);
+        let Self { x0, z0, vx0, vz0, rho0, conc0, rates, volume, sound, scratch, nl, .. } = self;
+        let skin = nl.skin_test();
+        let sink = if outs.sound { &mut sound[..] } else { &mut scratch[..] };
         let state = (&mut p.x[..n], &mut p.z[..n], &mut p.vx[..n], &mut p.vz[..n], &mut p.rho[..n]);
-        let saved = (&mut self.x0[..], &mut self.z0[..], &mut self.vx0[..], &mut self.vz0[..], &mut self.rho0[..]);
-        (state, saved, (&mut p.conc[..n], &mut self.conc0[..]), &self.rates[..]).into_par_iter().for_each(|((x, z, vx, vz, rho), (x0, z0, vx0, vz0, rho0), (c, c0), r)| {
+        let saved = (&mut x0[..], &mut z0[..], &mut vx0[..], &mut vz0[..], &mut rho0[..]);
+        let fields = (&mut p.p[..n], &mut volume[..], sink, &p.mass[..n], &p.phase[..n]);
+        let report = (state, saved, (&mut p.conc[..n], &mut conc0[..]), fields, &rates[..]).into_par_iter().enumerate().map(|(i, ((x, z, vx, vz, rho), (x0, z0, vx0, vz0, rho0), (c, c0), (pr, v, snd, m, ph), r))| {
             (*x0, *z0, *vx0, *vz0, *rho0) = (*x, *z, *vx, *vz, *rho);
             *x = *x0 + s * (*vx0 + r.xsph_vx);
             *z = *z0 + s * (*vz0 + r.xsph_vz);
@@ -335,7 +493,33 @@ impl Integrator {
                 *c0 = *c;
                 *c = *c0 + s * r.dconc;
             }
+            let k = &params.phases[ph.fluid_index()];
+            let st = Staged { m: *m, vals: [*x, *z, *vx, *vz, *rho, *c], moved: skin.moved(i, *x, *z), c_eval: None };
+            outs.particle((pr, v, snd), k, st, r)
         });
+        let report = report.reduce(|| StageReport::EMPTY, StageReport::join);
+        self.take_report(report, &outs);
+    }
+
+    /// Size the buffers a stage writes its particles' fields into (those it does
+    /// not write keep the last evaluation's values; `scratch` stands in for a
+    /// sound speed not written).
+    fn size_field_buffers(&mut self, n: usize, outs: &StageOutputs) {
+        self.volume.resize(n, 0.0);
+        self.scratch.resize(n, 0.0);
+        if outs.sound {
+            self.sound.resize(n, 0.0);
+        } else if outs.fields {
+            self.sound.clear();
+        }
+    }
+
+    /// Keep what a stage found for what follows it.
+    fn take_report(&mut self, report: StageReport, outs: &StageOutputs) {
+        self.nl.set_moved(report.moved);
+        self.fields_fresh = outs.fields;
+        self.state_passed = outs.domain.is_some() && report.passed;
+        self.next_limits = outs.limits.then_some(report.limits);
     }
 
     /// The fixed-particle step: the same predictor–corrector for C alone.
@@ -360,6 +544,7 @@ impl Integrator {
     /// Put back φ^n, the state before the last step (after a failed step).
     pub fn restore_previous(&mut self, p: &mut Particles) {
         let n = p.n_fluid;
+        self.forget_stage_fields();
         p.x[..n].copy_from_slice(&self.x0);
         p.z[..n].copy_from_slice(&self.z0);
         p.vx[..n].copy_from_slice(&self.vx0);
@@ -389,5 +574,78 @@ impl Integrator {
             })
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map_or(0, |(i, _)| i)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::{build, parse_case};
+
+    /// The still-water tank at Δx = 0.05 m with `sets`, after `steps` steps.
+    fn tank(sets: &[&str], steps: usize) -> (Particles, SolverParams, Integrator, Domain) {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/verification/cases/still_water.toml");
+        let mut all = vec!["numerics.dx=0.05".to_string()];
+        all.extend(sets.iter().map(|s| s.to_string()));
+        let case = parse_case(&std::fs::read_to_string(path).unwrap(), "still_water.toml", &all).unwrap();
+        let s = build(&case, "still_water.toml").unwrap();
+        let (mut p, params) = (s.particles, s.params);
+        let mut integ = Integrator::new(&p, &params);
+        integ.watch_domain(case.domain);
+        for _ in 0..steps {
+            integ.advance(&mut p, &params, f64::INFINITY);
+        }
+        (p, params, integ, case.domain)
+    }
+
+    #[test]
+    fn what_a_stage_computes_on_its_way_is_what_the_passes_it_saves_compute() {
+        for sets in [&["numerics.integrator=epec"][..], &["numerics.integrator=pec"], &["numerics.integrator=epec", "numerics.wall_model=adami"], &["numerics.integrator=pec", "numerics.wall_model=adami"]] {
+            let (p, params, mut integ, domain) = tank(sets, 40);
+            let pec = params.integrator == IntegratorKind::Pec;
+            // the skin test
+            let hinted = integ.nl.needs_rebuild(&p);
+            integ.nl.forget_moved();
+            assert_eq!(hinted, integ.nl.needs_rebuild(&p), "{sets:?}: skin test");
+            // the state check
+            assert!(integ.last_step_passed() && crate::state_check::check_state(&p, &domain).is_none(), "{sets:?}");
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            if pec {
+                // the next step's Δt limits, from the carried rates
+                let next = integ.next_limits.expect("pec: the final stage found the limits");
+                assert_eq!(from_limits(next, &params), time_step(&p, &integ.rates, &integ.sound, &params), "{sets:?}");
+            } else {
+                // the next evaluation's fields
+                assert!(integ.fields_fresh, "{sets:?}");
+                let (mut q, mut volume, mut sound) = (p.clone(), Vec::new(), Vec::new());
+                particle_fields(&mut q, &params, &mut volume, &mut sound);
+                assert_eq!(bits(&q.p), bits(&p.p), "{sets:?}: pressures");
+                assert_eq!(bits(&volume), bits(&integ.volume), "{sets:?}: volumes");
+                assert_eq!(bits(&sound), bits(&integ.sound), "{sets:?}: sound speeds");
+            }
+            // the limits the force pass finds on its way
+            let mut p = p;
+            let limits = integ.evaluate(&mut p, &params);
+            assert_eq!(from_limits(limits, &params), time_step(&p, &integ.rates, &integ.sound, &params), "{sets:?}: the evaluation's limits");
+        }
+    }
+
+    #[test]
+    fn a_particle_outside_the_watched_domain_fails_the_stages_check() {
+        let (mut p, params, mut integ, domain) = tank(&[], 1);
+        assert!(integ.last_step_passed());
+        // a domain that ends below the highest fluid particle
+        let top = (0..p.n_fluid).map(|i| p.z[i]).fold(f64::MIN, f64::max);
+        let low = Domain { z_max: top - 1e-3, ..domain };
+        integ.watch_domain(low);
+        integ.advance(&mut p, &params, f64::INFINITY);
+        assert!(!integ.last_step_passed());
+        assert!(crate::state_check::check_state(&p, &low).is_some_and(|(_, msg)| msg.contains("left the domain")));
+        // an evaluation from outside forgets the check
+        integ.watch_domain(domain);
+        integ.advance(&mut p, &params, f64::INFINITY);
+        assert!(integ.last_step_passed());
+        integ.eval(&mut p, &params);
+        assert!(!integ.last_step_passed());
     }
 }

@@ -43,7 +43,8 @@ pub fn relax(case: &Case, p: &mut Particles, integ: &mut Integrator, params: &So
             p.vx[i] *= keep;
             p.vz[i] *= keep;
         }
-        if let Some((i, msg)) = crate::state_check::check_state(p, &case.domain) {
+        let fault = if integ.last_step_passed() { None } else { crate::state_check::check_state(p, &case.domain) };
+        if let Some((i, msg)) = fault {
             return Err(SphError::Blowup { step: integ.step, t: integ.t, particle: p.id[i] as usize, phase: p.phase[i].name(), message: format!("during the relaxation before t = 0: {msg}") });
         }
         if !(ts.dt > 0.0) {

@@ -148,6 +148,7 @@ impl<'a> Session<'a> {
         let mut frames = FrameWriter::new(&opts.out)?;
         frames.vtu = opts.vtu;
         let mut integ = Integrator::new(&p, &params);
+        integ.watch_domain(case.domain);
         let relax_start = Instant::now();
         let relax = crate::relax::relax(case, &mut p, &mut integ, &params)?;
         crate::rates::update_pressure(&mut p, &params);
@@ -170,7 +171,8 @@ impl<'a> Session<'a> {
     /// Continue from the newest valid checkpoint of `opts.out`.
     fn resumed(case: &'a Case, opts: &'a RunOptions, params: SolverParams, initial: &Particles) -> Result<Self> {
         let saved = crate::resume::load(case, initial, &opts.out)?;
-        let integ = Integrator::from_state(&saved.particles, &params, &saved.integrator);
+        let mut integ = Integrator::from_state(&saved.particles, &params, &saved.integrator);
+        integ.watch_domain(case.domain);
         let frames = FrameWriter::resume(&opts.out, saved.run.frames.clone(), opts.vtu)?;
         let summary = opts.out.join("run.json");
         if summary.exists() {
@@ -232,7 +234,9 @@ impl<'a> Session<'a> {
             let dt0 = *st.dt_first.get_or_insert(ts.dt);
             st.dt_min = st.dt_min.min(ts.dt);
             st.dt_max = st.dt_max.max(ts.dt);
-            if let Some((i, msg)) = crate::state_check::check_state(p, &self.case.domain) {
+            // the last stage checked every particle; `check_state` names the first that failed
+            let fault = if integ.last_step_passed() { None } else { crate::state_check::check_state(p, &self.case.domain) };
+            if let Some((i, msg)) = fault {
                 integ.restore_previous(p);
                 crate::rates::update_pressure(p, params);
                 failure = Some(SphError::Blowup { step: integ.step, t: integ.t, particle: p.id[i] as usize, phase: p.phase[i].name(), message: msg });

@@ -10,6 +10,9 @@ use rayon::prelude::*;
 pub fn check_state(p: &Particles, d: &Domain) -> Option<(usize, String)> {
     (0..p.n_fluid).into_par_iter().find_map_first(|i| {
         let vals = [p.x[i], p.z[i], p.vx[i], p.vz[i], p.rho[i], p.p[i], p.conc[i]];
+        if state_passes(vals, d) {
+            return None;
+        }
         if vals.iter().any(|v| !v.is_finite()) {
             return Some((i, format!("non-finite state (x, z, vx, vz, rho, p, C) = {vals:?}")));
         }
@@ -24,3 +27,12 @@ pub fn check_state(p: &Particles, d: &Domain) -> Option<(usize, String)> {
     })
 }
 
+
+/// Whether a fluid particle's state (x, z, vx, vz, ρ, p, C) passes
+/// [`check_state`]: finite, ρ > 0, inside the domain (for a pass that tests
+/// every particle on its way; `check_state` then names the first that fails).
+#[inline(always)]
+pub fn state_passes(vals: [f64; 7], d: &Domain) -> bool {
+    let [x, z, .., rho, _, _] = vals;
+    vals.iter().all(|v| v.is_finite()) && rho > 0.0 && x >= d.x_min && x <= d.x_max && z >= d.z_min && z <= d.z_max
+}

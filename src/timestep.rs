@@ -96,33 +96,64 @@ impl DtLimitCounts {
     }
 }
 
+/// The two per-particle limits of Δt before C_cfl [s]: h/(c_i + max_j h|v_ij·r_ij|/(r²+η²))
+/// and √(h/|a_i|) (∞ for a_i = 0), or their minima over particles.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParticleLimits {
+    pub cfl: f64,
+    pub force: f64,
+}
+
+impl ParticleLimits {
+    /// The minima over no particle.
+    pub const NONE: Self = Self { cfl: f64::INFINITY, force: f64::INFINITY };
+
+    /// The limits of a particle of sound speed `c` [m/s] with rates `r`, kernel length `h` [m].
+    #[inline(always)]
+    pub fn of(h: f64, c: f64, r: &Rate) -> Self {
+        let a = (r.ax * r.ax + r.az * r.az).sqrt();
+        Self { cfl: h / (c + r.visc_speed), force: if a > 0.0 { (h / a).sqrt() } else { f64::INFINITY } }
+    }
+
+    /// The smaller of each (exact: the minima over particles do not depend on
+    /// how a parallel reduction groups them).
+    #[inline(always)]
+    pub fn min(self, o: Self) -> Self {
+        Self { cfl: self.cfl.min(o.cfl), force: self.force.min(o.force) }
+    }
+}
+
 /// Compute Δt from the state and its rates; `sound` holds c_i [m/s] of this state
 /// when the evaluation computed them (`rates::particle_fields`; empty: computed here).
 /// The minimum is exact (no rounding), so the parallel reduction is deterministic.
 pub fn time_step(p: &Particles, rates: &[Rate], sound: &[f64], params: &SolverParams) -> TimeStep {
-    let h = params.h;
-    let dt_diffusion = diffusion_time_step(h, params.max_diffusivity());
     if params.concentration.fixed_particles {
+        let dt_diffusion = diffusion_time_step(params.h, params.max_diffusivity());
         let inf = f64::INFINITY;
         return TimeStep { dt: dt_diffusion, dt_cfl: inf, dt_force: inf, dt_visc: inf, dt_capillary: inf, dt_diffusion };
     }
-    let (cfl, force) = (0..p.n_fluid)
+    let h = params.h;
+    let limits = (0..p.n_fluid)
         .into_par_iter()
         .map(|i| {
             let k = &params.phases[p.phase[i].fluid_index()];
             let c = if sound.is_empty() { sound_speed(p.rho[i], k) } else { sound[i] };
-            let r = &rates[i];
-            let a = (r.ax * r.ax + r.az * r.az).sqrt();
-            let t_cfl = h / (c + r.visc_speed);
-            let t_f = if a > 0.0 { (h / a).sqrt() } else { f64::INFINITY };
-            (t_cfl, t_f)
+            ParticleLimits::of(h, c, &rates[i])
         })
-        .reduce(|| (f64::INFINITY, f64::INFINITY), |a, b| (a.0.min(b.0), a.1.min(b.1)));
+        .reduce(|| ParticleLimits::NONE, ParticleLimits::min);
+    from_limits(limits, params)
+}
+
+/// Δt from the per-particle limits' minima (those of [`time_step`]) and the
+/// global limits (viscous, capillary, diffusive).
+pub fn from_limits(limits: ParticleLimits, params: &SolverParams) -> TimeStep {
+    let h = params.h;
+    let dt_diffusion = diffusion_time_step(h, params.max_diffusivity());
     let nu_max = params.phases.iter().map(|k| k.nu).fold(0.0, f64::max);
     let dt_visc = if nu_max > 0.0 { VISCOUS_LIMIT * h * h / nu_max } else { f64::INFINITY };
     let dt_cap = capillary_time_step(params.phases[1].rho0, h, params.surface_tension.sigma);
-    let dt_cfl = params.cfl * cfl;
-    let dt_force = params.cfl * force;
+    let dt_cfl = params.cfl * limits.cfl;
+    let dt_force = params.cfl * limits.force;
     let dt = dt_cfl.min(dt_force).min(dt_visc).min(dt_cap).min(dt_diffusion);
     TimeStep { dt, dt_cfl, dt_force, dt_visc, dt_capillary: dt_cap, dt_diffusion }
 }

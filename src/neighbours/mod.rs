@@ -71,6 +71,9 @@ pub struct NeighbourList {
     z_ref: Vec<f64>,
     /// Number of builds so far (diagnostics).
     pub builds: u64,
+    /// The skin test's answer for the present positions, found by the stage that
+    /// moved them ([`Self::set_moved`]); None: test the positions.
+    moved: Option<bool>,
     cells: CellList,
     /// Per build task: its neighbour indices and, per particle, (list length, fluid part).
     chunks: Vec<(Vec<u32>, Vec<(u32, u32)>)>,
@@ -130,6 +133,7 @@ impl NeighbourList {
         self.z_ref.clear();
         self.z_ref.extend_from_slice(&p.z[..n]);
         self.builds += 1;
+        self.moved = None;
     }
 
     /// [`Self::mirror`] of every entry, by one pass over the lists: they are
@@ -186,17 +190,37 @@ impl NeighbourList {
     }
 
     /// Whether some fluid particle moved more than skin/2 since the last build
-    /// (or the particle count changed).
+    /// (or the particle count changed); the answer of [`Self::set_moved`] when one
+    /// is held.
     pub fn needs_rebuild(&self, p: &Particles) -> bool {
         if self.x_ref.len() != p.n_fluid {
             return true;
         }
-        let lim2 = 0.25 * self.skin * self.skin;
-        (0..p.n_fluid).into_par_iter().any(|i| {
-            let dx = p.x[i] - self.x_ref[i];
-            let dz = p.z[i] - self.z_ref[i];
-            dx * dx + dz * dz > lim2
-        })
+        if let Some(moved) = self.moved {
+            return moved;
+        }
+        let skin = self.skin_test();
+        (0..p.n_fluid).into_par_iter().any(|i| skin.moved(i, p.x[i], p.z[i]))
+    }
+
+    /// The test of [`Self::needs_rebuild`] per particle, for a pass that moves the
+    /// particles and tests them on its way (then [`Self::set_moved`]).
+    pub fn skin_test(&self) -> SkinTest<'_> {
+        SkinTest { x_ref: &self.x_ref, z_ref: &self.z_ref, lim2: 0.25 * self.skin * self.skin }
+    }
+
+    /// Record whether some fluid particle, at the positions just written, moved
+    /// more than skin/2 since the last build (every particle tested with
+    /// [`Self::skin_test`]): the next [`Self::needs_rebuild`] answers it without a
+    /// pass of its own. A build drops it; so must whoever moves the particles
+    /// otherwise ([`Self::forget_moved`]).
+    pub fn set_moved(&mut self, moved: bool) {
+        self.moved = Some(moved);
+    }
+
+    /// Drop the answer of [`Self::set_moved`] (the positions changed since).
+    pub fn forget_moved(&mut self) {
+        self.moved = None;
     }
 
     /// All neighbours of fluid particle i (fluid first, then walls), each part ascending.
@@ -261,6 +285,29 @@ impl NeighbourList {
             return 0.0;
         }
         self.items.len() as f64 / self.len() as f64
+    }
+}
+
+/// The skin test of one particle against the positions of the last build.
+#[derive(Debug, Clone, Copy)]
+pub struct SkinTest<'a> {
+    x_ref: &'a [f64],
+    z_ref: &'a [f64],
+    lim2: f64,
+}
+
+impl SkinTest<'_> {
+    /// Whether fluid particle i at (x, z) [m] lies more than skin/2 from its
+    /// position at the last build (true for a particle the build did not hold).
+    #[inline(always)]
+    pub fn moved(&self, i: usize, x: f64, z: f64) -> bool {
+        match (self.x_ref.get(i), self.z_ref.get(i)) {
+            (Some(&x0), Some(&z0)) => {
+                let (dx, dz) = (x - x0, z - z0);
+                dx * dx + dz * dz > self.lim2
+            }
+            _ => true,
+        }
     }
 }
 
