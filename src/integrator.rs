@@ -291,8 +291,8 @@ impl Integrator {
 
     /// [`Self::eval`] taking what the last stage computed on its way (the skin
     /// test and, when fresh, the per-particle fields) instead of a pass of its
-    /// own; returns the minima of the per-particle Δt limits at this state.
-    fn evaluate(&mut self, p: &mut Particles, params: &SolverParams) -> ParticleLimits {
+    /// own.
+    fn evaluate(&mut self, p: &mut Particles, params: &SolverParams) {
         if self.scheme.params != *params {
             self.scheme = Scheme::resolve(params);
             self.nl.set_mirrored(crate::symmetric_pass::applies(&self.scheme));
@@ -316,10 +316,9 @@ impl Integrator {
         concentration_norms(&pairs, params, &mut self.conc_norm);
         density_gradients(&pairs, params, &mut self.density_gradient);
         let aux = AuxFields { walls: &self.walls, interface: Some(&self.interface), conc_norm: &self.conc_norm, sound: &self.sound, density_gradient: &self.density_gradient };
-        let limits = evaluate_with(&pairs, &aux, &self.scheme, &mut self.pair_buffer, &mut self.rates);
+        evaluate_with(&pairs, &aux, &self.scheme, &mut self.pair_buffer, &mut self.rates);
         self.rates_valid = true;
         self.evaluations += 1;
-        limits
     }
 
     /// Drop what the last stage computed for the next evaluation (the particles
@@ -357,10 +356,10 @@ impl Integrator {
     /// sound speeds: rate(φ^n) with "epec" (one evaluation here), the carried
     /// rate(φ^{n−½}) with "pec" (an evaluation only when none is carried).
     fn predictor_rates(&mut self, p: &mut Particles, params: &SolverParams) -> TimeStep {
-        // Δt from the limits found on the way: at this state by the evaluation
-        // just made, or ("pec") by the last stage from the carried rates
+        // Δt from the rates; with "pec" from the limits the last stage found for them
         let limits = if params.integrator != IntegratorKind::Pec || !self.rates_valid {
-            Some(self.evaluate(p, params))
+            self.evaluate(p, params);
+            None
         } else {
             self.next_limits.take()
         };
@@ -623,10 +622,6 @@ mod tests {
                 assert_eq!(bits(&volume), bits(&integ.volume), "{sets:?}: volumes");
                 assert_eq!(bits(&sound), bits(&integ.sound), "{sets:?}: sound speeds");
             }
-            // the limits the force pass finds on its way
-            let mut p = p;
-            let limits = integ.evaluate(&mut p, &params);
-            assert_eq!(from_limits(limits, &params), time_step(&p, &integ.rates, &integ.sound, &params), "{sets:?}: the evaluation's limits");
         }
     }
 

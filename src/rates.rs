@@ -19,7 +19,6 @@ use crate::physics::riemann_wall::MirrorWalls;
 use crate::physics::surface_tension::{InterfaceFields, Pairs};
 use crate::scheme::{Core, Scheme, Walls};
 use crate::symmetric_pass::{self, PairBuffer};
-use crate::timestep::ParticleLimits;
 use rayon::prelude::*;
 
 /// Rates of one fluid particle.
@@ -152,10 +151,8 @@ pub fn density_gradients(pairs: &Pairs, params: &SolverParams, out: &mut Vec<[f6
 
 /// Evaluate all rates given the auxiliary fields of this state, with the terms of
 /// `scheme`: one fused gather pass, generic over the pair core and the wall model
-/// so that the choice is made once per evaluation, not per pair. Returns the
-/// minima of the per-particle Δt limits of these rates (those of
-/// `timestep::time_step` at this state, found on the way).
-pub fn evaluate_with(pairs: &Pairs, aux: &AuxFields, scheme: &Scheme, buf: &mut PairBuffer, out: &mut Vec<Rate>) -> ParticleLimits {
+/// so that the choice is made once per evaluation, not per pair.
+pub fn evaluate_with(pairs: &Pairs, aux: &AuxFields, scheme: &Scheme, buf: &mut PairBuffer, out: &mut Vec<Rate>) {
     let Pairs { p, nl, volume, .. } = *pairs;
     let fields = Fields { p, volume, sound: aux.sound, conc_norm: aux.conc_norm, interface: aux.interface, density_gradient: aux.density_gradient };
     out.resize(p.n_fluid, Rate::default());
@@ -168,7 +165,8 @@ pub fn evaluate_with(pairs: &Pairs, aux: &AuxFields, scheme: &Scheme, buf: &mut 
             Walls::Repulsive(w) => symmetric_pass::run(nl, &fields, scheme, c, w, buf, out),
             Walls::Adami => symmetric_pass::run(nl, &fields, scheme, c, &adami, buf, out),
             Walls::Mirror => symmetric_pass::run(nl, &fields, scheme, c, &mirror, buf, out),
-        };
+        }
+        return;
     }
     let pass = Pass { nl, fields, scheme };
     match (&scheme.core, &scheme.walls) {
@@ -190,10 +188,10 @@ struct Pass<'a> {
 }
 
 impl Pass<'_> {
-    fn run<C: PairCore, W: WallTerm>(&self, core: &C, walls: &W, out: &mut [Rate]) -> ParticleLimits {
+    fn run<C: PairCore, W: WallTerm>(&self, core: &C, walls: &W, out: &mut [Rate]) {
         let Self { nl, fields, scheme } = self;
         let phases = &scheme.params.phases;
-        let limits = out.par_iter_mut().enumerate().map(|(i, rate)| {
+        out.par_iter_mut().enumerate().for_each(|(i, rate)| {
             let own = fields.own(i, phases);
             let mut s = Sums::default();
             for &j in nl.fluid(i) {
@@ -207,9 +205,7 @@ impl Pass<'_> {
             }
             walls.add(&own, nl.walls(i), fields, &mut s);
             *rate = finish(scheme, fields, &own, s);
-            ParticleLimits::of(scheme.params.h, own.c, rate)
         });
-        limits.reduce(|| ParticleLimits::NONE, ParticleLimits::min)
     }
 }
 
@@ -273,7 +269,7 @@ mod tests {
             (Core::Paper(c), Walls::Repulsive(w)) => pass.run(c, w, &mut looped),
             (Core::Paper(c), Walls::Adami) => pass.run(c, &adami, &mut looped),
             _ => unreachable!("the paper's core"),
-        };
+        }
         (symmetric, looped)
     }
 

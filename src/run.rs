@@ -51,13 +51,6 @@ fn write_frame(frames: &mut FrameWriter, integ: &mut Integrator, p: &Particles, 
     Ok(())
 }
 
-/// Whether the thread pool has a worker on every core, so that a frame writer
-/// thread formatting beside it would run in a worker's place
-/// (`output::frame_writer`).
-fn pool_holds_every_core() -> bool {
-    std::thread::available_parallelism().is_ok_and(|cores| rayon::current_num_threads() >= cores.get())
-}
-
 /// When to write checkpoints: after a step once `every_steps` steps or
 /// `every_seconds` of wall time have passed since the last one (or the start).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -154,7 +147,6 @@ impl<'a> Session<'a> {
         checkpoint::remove_all(&opts.out)?;
         let mut frames = FrameWriter::new(&opts.out)?;
         frames.vtu = opts.vtu;
-        frames.format_here = pool_holds_every_core();
         let mut integ = Integrator::new(&p, &params);
         integ.watch_domain(case.domain);
         let relax_start = Instant::now();
@@ -181,8 +173,7 @@ impl<'a> Session<'a> {
         let saved = crate::resume::load(case, initial, &opts.out)?;
         let mut integ = Integrator::from_state(&saved.particles, &params, &saved.integrator);
         integ.watch_domain(case.domain);
-        let mut frames = FrameWriter::resume(&opts.out, saved.run.frames.clone(), opts.vtu)?;
-        frames.format_here = pool_holds_every_core();
+        let frames = FrameWriter::resume(&opts.out, saved.run.frames.clone(), opts.vtu)?;
         let summary = opts.out.join("run.json");
         if summary.exists() {
             std::fs::remove_file(&summary).map_err(|e| SphError::io(&summary, e))?;

@@ -15,7 +15,6 @@ use crate::physics::pair::{Fields, Sums, WallTerm};
 use crate::physics::paper_pair::PaperPair;
 use crate::rates::{finish, Rate};
 use crate::scheme::Scheme;
-use crate::timestep::ParticleLimits;
 use rayon::prelude::*;
 
 /// What one fluid pair (i, j), i < j, shares with (j, i).
@@ -60,9 +59,8 @@ pub fn applies(scheme: &Scheme) -> bool {
     core(scheme).is_some()
 }
 
-/// The rates of every fluid particle, as `rates::Pass::run` computes them, and
-/// the minima of their Δt limits.
-pub fn run<W: WallTerm>(nl: &NeighbourList, fields: &Fields, scheme: &Scheme, core: &PaperPair, walls: &W, buf: &mut PairBuffer, out: &mut [Rate]) -> ParticleLimits {
+/// The rates of every fluid particle, as `rates::Pass::run` computes them.
+pub fn run<W: WallTerm>(nl: &NeighbourList, fields: &Fields, scheme: &Scheme, core: &PaperPair, walls: &W, buf: &mut PairBuffer, out: &mut [Rate]) {
     let phases = &scheme.params.phases;
     let (items, owners, mirrors) = (nl.items(), nl.owners(), nl.mirrors());
     let n = fields.p.n_fluid;
@@ -85,7 +83,7 @@ pub fn run<W: WallTerm>(nl: &NeighbourList, fields: &Fields, scheme: &Scheme, co
         };
     });
     let (shared, p) = (&buf.shared, fields.p);
-    let limits = out.par_iter_mut().enumerate().map(|(i, rate)| {
+    out.par_iter_mut().enumerate().for_each(|(i, rate)| {
         let own = fields.own(i, phases);
         let mut s = Sums::default();
         let (from, to) = (nl.offset(i), nl.offset(i) + nl.fluid(i).len());
@@ -106,7 +104,5 @@ pub fn run<W: WallTerm>(nl: &NeighbourList, fields: &Fields, scheme: &Scheme, co
         }
         walls.add(&own, nl.walls(i), fields, &mut s);
         *rate = finish(scheme, fields, &own, s);
-        ParticleLimits::of(h, own.c, rate)
     });
-    limits.reduce(|| ParticleLimits::NONE, ParticleLimits::min)
 }

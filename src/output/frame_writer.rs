@@ -5,13 +5,9 @@
 //! [`QUEUED`] frames wait for it. [`FrameWriter::flush`] waits until every frame
 //! handed over is on disk (before a checkpoint or `run.json` names them) and
 //! returns the first write error; a write after an error returns that error.
-//! With [`FrameWriter::format_here`] the caller's thread pool formats each frame
-//! (in parallel) and the writer thread only writes it: where the pool holds every
-//! core, a thread formatting beside it can only run in a worker's place, and
-//! every worker then waits for that one.
 
 use super::atomic::write_atomic;
-use super::frames::{frame_csv_parallel, frame_csv_with, ExtraColumn};
+use super::frames::{frame_csv_with, ExtraColumn};
 use super::vtu::{pvd_document, vtu_document};
 use crate::error::{Result, SphError};
 use crate::particles::Particles;
@@ -33,21 +29,11 @@ pub struct OwnedColumn {
 /// One frame for the writer thread.
 struct Job {
     index: usize,
-    frame: Frame,
+    particles: Particles,
+    extra: Vec<OwnedColumn>,
     /// The `.pvd` entries up to and including this frame, the last one naming its
     /// `.vtu` file (when `.vtu` is on).
     pvd: Option<Vec<(f64, String)>>,
-}
-
-/// A frame's content: to format, or formatted (the CSV text and the `.vtu` document).
-enum Frame {
-    Particles { particles: Particles, extra: Vec<OwnedColumn> },
-    Formatted { csv: String, vtu: Option<Vec<u8>> },
-}
-
-/// The borrowed form of extra columns.
-fn columns(extra: &[OwnedColumn]) -> Vec<ExtraColumn<'_>> {
-    extra.iter().map(|c| ExtraColumn { header: c.header, name: c.name, values: &c.values }).collect()
 }
 
 /// A frame file's name relative to the run folder.
@@ -66,9 +52,6 @@ pub struct FrameWriter {
     entries: Vec<(f64, String)>,
     /// Also write `.vtu` files (default true).
     pub vtu: bool,
-    /// Format frames on the calling thread, in its thread pool (default false:
-    /// on the writer thread).
-    pub format_here: bool,
     worker: Option<Worker>,
     /// The first write error, returned by every later call.
     failed: Option<String>,
@@ -80,18 +63,11 @@ impl std::fmt::Debug for FrameWriter {
     }
 }
 
-fn write_job(dir: &Path, job: Job) -> Result<()> {
-    let vtu_name = job.pvd.as_ref().and_then(|e| e.last()).map(|(_, name)| name);
-    let (csv, vtu) = match job.frame {
-        Frame::Particles { particles, extra } => {
-            let cols = columns(&extra);
-            (frame_csv_with(&particles, &cols), vtu_name.map(|_| vtu_document(&particles, &cols)))
-        }
-        Frame::Formatted { csv, vtu } => (csv, vtu),
-    };
-    write_atomic(&dir.join(frame_name(job.index, "csv")), csv.as_bytes())?;
-    if let (Some(pvd), Some(name), Some(vtu)) = (&job.pvd, vtu_name, vtu) {
-        write_atomic(&dir.join(name), &vtu)?;
+fn write_job(dir: &Path, job: &Job) -> Result<()> {
+    let cols: Vec<ExtraColumn> = job.extra.iter().map(|c| ExtraColumn { header: c.header, name: c.name, values: &c.values }).collect();
+    write_atomic(&dir.join(frame_name(job.index, "csv")), frame_csv_with(&job.particles, &cols).as_bytes())?;
+    if let Some((pvd, (_, vtu))) = job.pvd.as_ref().and_then(|e| Some((e, e.last()?))) {
+        write_atomic(&dir.join(vtu), &vtu_document(&job.particles, &cols))?;
         write_atomic(&dir.join("frames.pvd"), pvd_document(pvd).as_bytes())?;
     }
     Ok(())
@@ -102,7 +78,7 @@ impl FrameWriter {
     pub fn new(dir: &Path) -> Result<Self> {
         let frames = dir.join("frames");
         std::fs::create_dir_all(&frames).map_err(|e| SphError::io(&frames, e))?;
-        Ok(Self { dir: dir.to_path_buf(), entries: Vec::new(), vtu: true, format_here: false, worker: None, failed: None })
+        Ok(Self { dir: dir.to_path_buf(), entries: Vec::new(), vtu: true, worker: None, failed: None })
     }
 
     /// Continue a series whose first frames are `entries` ((time [s], `.vtu`
@@ -151,13 +127,7 @@ impl FrameWriter {
         let index = self.entries.len();
         let name = if self.vtu { frame_name(index, "vtu") } else { String::new() };
         self.entries.push((t, name));
-        let frame = if self.format_here {
-            let cols = columns(&extra);
-            Frame::Formatted { csv: frame_csv_parallel(&particles, &cols), vtu: self.vtu.then(|| vtu_document(&particles, &cols)) }
-        } else {
-            Frame::Particles { particles, extra }
-        };
-        let job = Job { index, frame, pvd: self.vtu.then(|| self.entries.clone()) };
+        let job = Job { index, particles, extra, pvd: self.vtu.then(|| self.entries.clone()) };
         let worker = match &self.worker {
             Some(w) => w,
             None => {
@@ -165,7 +135,7 @@ impl FrameWriter {
                 let dir = self.dir.clone();
                 let handle = std::thread::Builder::new()
                     .name("frame-writer".into())
-                    .spawn(move || rx.into_iter().try_for_each(|job| write_job(&dir, job)))
+                    .spawn(move || rx.into_iter().try_for_each(|job| write_job(&dir, &job)))
                     .map_err(|e| SphError::io(&self.dir, e))?;
                 self.worker.insert(Worker { tx, handle })
             }
@@ -230,28 +200,6 @@ mod tests {
         assert_eq!(pvd.matches("<DataSet").count(), 5, "{pvd}");
         assert_eq!(w.count(), 5);
         std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn frames_formatted_here_are_the_writer_threads_byte_for_byte() {
-        let base = std::env::temp_dir().join(format!("sph_frame_writer_here_{}", std::process::id()));
-        let files = |here: bool| {
-            let dir = base.join(if here { "here" } else { "thread" });
-            let mut w = FrameWriter::new(&dir).unwrap();
-            w.format_here = here;
-            for k in 0..3 {
-                w.write(particles(k as f64 + 0.5), 0.1 * k as f64, vec![OwnedColumn { header: "colour [-]", name: "colour", values: vec![k as f64] }]).unwrap();
-            }
-            w.flush().unwrap();
-            let mut names: Vec<_> = std::fs::read_dir(dir.join("frames")).unwrap().map(|e| e.unwrap().path()).collect();
-            names.push(dir.join("frames.pvd"));
-            names.sort();
-            names.iter().map(|p| (p.file_name().unwrap().to_owned(), std::fs::read(p).unwrap())).collect::<Vec<_>>()
-        };
-        let (thread, here) = (files(false), files(true));
-        assert_eq!(thread.len(), 7, "3 CSV, 3 VTU and the PVD");
-        assert_eq!(here, thread);
-        std::fs::remove_dir_all(&base).unwrap();
     }
 
     #[test]

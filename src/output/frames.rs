@@ -18,69 +18,30 @@ pub fn frame_csv(p: &Particles) -> String {
     frame_csv_with(p, &[])
 }
 
-/// Particles per task of [`frame_csv_parallel`].
-pub const FORMAT_CHUNK: usize = 1024;
-
 /// The CSV text of one frame with extra columns after the standard ones.
 pub fn frame_csv_with(p: &Particles, extra: &[ExtraColumn]) -> String {
-    let mut s = csv_header(p.len(), extra);
-    push_rows(&mut s, p, extra, 0..p.len());
-    s
-}
-
-/// [`frame_csv_with`]'s text, its rows formatted in parallel in chunks of
-/// [`FORMAT_CHUNK`] particles (the same bytes on any thread count).
-pub fn frame_csv_parallel(p: &Particles, extra: &[ExtraColumn]) -> String {
-    use rayon::prelude::*;
-    let n = p.len();
-    let chunks: Vec<String> = (0..n.div_ceil(FORMAT_CHUNK))
-        .into_par_iter()
-        .map(|c| {
-            let rows = c * FORMAT_CHUNK..((c + 1) * FORMAT_CHUNK).min(n);
-            let mut s = String::with_capacity(rows.len() * row_bytes(extra));
-            push_rows(&mut s, p, extra, rows);
-            s
-        })
-        .collect();
-    let mut s = csv_header(0, extra);
-    s.reserve(chunks.iter().map(String::len).sum());
-    chunks.iter().for_each(|c| s.push_str(c));
-    s
-}
-
-/// About the bytes of one row (a capacity hint).
-fn row_bytes(extra: &[ExtraColumn]) -> usize {
-    110 + 14 * extra.len()
-}
-
-/// The header line, in a string with room for `rows` rows.
-fn csv_header(rows: usize, extra: &[ExtraColumn]) -> String {
-    let mut s = String::with_capacity(64 + rows * row_bytes(extra));
+    let mut s = String::with_capacity(64 + p.len() * (110 + 14 * extra.len()));
     s.push_str(CSV_HEADER);
     for c in extra {
         s.push(',');
         s.push_str(c.header);
     }
     s.push('\n');
-    s
-}
-
-/// The rows of particles `rows`.
-fn push_rows(s: &mut String, p: &Particles, extra: &[ExtraColumn], rows: std::ops::Range<usize>) {
-    for i in rows {
+    for i in 0..p.len() {
         for v in [p.x[i], p.z[i], p.vx[i], p.vz[i], p.rho[i], p.p[i]] {
-            push_exp(s, v);
+            push_exp(&mut s, v);
             s.push(',');
         }
         s.push_str(p.phase[i].name());
         s.push(',');
-        push_exp(s, p.conc[i]);
+        push_exp(&mut s, p.conc[i]);
         for c in extra {
             s.push(',');
-            push_exp(s, c.at(i));
+            push_exp(&mut s, c.at(i));
         }
         s.push('\n');
     }
+    s
 }
 
 /// Read a frame CSV written by [`frame_csv`] back into particles (positions,
@@ -162,27 +123,5 @@ mod tests {
         assert_eq!(lines[0], format!("{CSV_HEADER},colour [-]"));
         assert!(lines[1].ends_with(",water,0e0,1e0"));
         assert!(lines[2].ends_with(",wall,0e0,0e0"), "walls get 0: {}", lines[2]);
-    }
-
-    #[test]
-    fn the_parallel_text_is_the_serial_one_byte_for_byte() {
-        let mut p = Particles::default();
-        let n = 2 * FORMAT_CHUNK + 77;
-        for k in 0..n {
-            let x = k as f64 * 0.013 - 1.7;
-            p.push_fluid(x, (x * 3.1).sin(), 1000.0 + x, 0.5 * x, if k % 3 == 0 { Phase::Air } else { Phase::Water });
-            p.vx[k] = -x / 7.0;
-            p.conc[k] = x * x;
-        }
-        p.push_wall(0.0, 0.0, 0.0, 1.0);
-        let c: Vec<f64> = (0..n).map(|k| k as f64 / 3.0).collect();
-        let extra = [ExtraColumn { header: "colour [-]", name: "colour", values: &c }];
-        for cols in [&[][..], &extra] {
-            let serial = frame_csv_with(&p, cols);
-            assert_eq!(serial.lines().count(), n + 2);
-            assert_eq!(frame_csv_parallel(&p, cols), serial);
-            let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-            assert_eq!(one.install(|| frame_csv_parallel(&p, cols)), serial);
-        }
     }
 }
