@@ -579,15 +579,11 @@ impl Integrator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::{build, parse_case};
+    use crate::case::coarse_still_water;
 
     /// The still-water tank at Δx = 0.05 m with `sets`, after `steps` steps.
     fn tank(sets: &[&str], steps: usize) -> (Particles, SolverParams, Integrator, Domain) {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/verification/cases/still_water.toml");
-        let mut all = vec!["numerics.dx=0.05".to_string()];
-        all.extend(sets.iter().map(|s| s.to_string()));
-        let case = parse_case(&std::fs::read_to_string(path).unwrap(), "still_water.toml", &all).unwrap();
-        let s = build(&case, "still_water.toml").unwrap();
+        let (case, s) = coarse_still_water(sets);
         let (mut p, params) = (s.particles, s.params);
         let mut integ = Integrator::new(&p, &params);
         integ.watch_domain(case.domain);

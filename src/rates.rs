@@ -234,17 +234,12 @@ pub(crate) fn finish(scheme: &Scheme, fields: &Fields, own: &Own, mut s: Sums) -
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::{build, parse_case};
     use crate::integrator::Integrator;
 
     /// The rates of the still-water tank (two phases, Δx = 0.05 m) with stirred
     /// velocities and disturbed densities, by the symmetric pass and by the pair loop.
     fn both_passes(sets: &[&str]) -> (Vec<Rate>, Vec<Rate>) {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/verification/cases/still_water.toml");
-        let mut all = vec!["numerics.dx=0.05".to_string()];
-        all.extend(sets.iter().map(|s| s.to_string()));
-        let case = parse_case(&std::fs::read_to_string(path).unwrap(), "still_water.toml", &all).unwrap();
-        let s = build(&case, "still_water.toml").unwrap();
+        let (_, s) = crate::case::coarse_still_water(sets);
         let (mut p, params) = (s.particles, s.params);
         let mut seed = 7u64;
         let mut next = || {

@@ -11,3 +11,15 @@ pub mod validate;
 pub use load::{load_case, parse_case};
 pub use schema::Case;
 pub use setup::{build, Setup};
+
+/// The shipped still-water tank at Δx = 0.05 m with `sets` (`section.key=value`)
+/// and its set-up, for unit tests of the passes over it.
+#[cfg(test)]
+pub(crate) fn coarse_still_water(sets: &[&str]) -> (Case, Setup) {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/verification/cases/still_water.toml");
+    let mut all = vec!["numerics.dx=0.05".to_string()];
+    all.extend(sets.iter().map(|s| s.to_string()));
+    let case = parse_case(&std::fs::read_to_string(path).unwrap(), "still_water.toml", &all).unwrap();
+    let setup = build(&case, "still_water.toml").unwrap();
+    (case, setup)
+}
