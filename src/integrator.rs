@@ -343,6 +343,17 @@ impl Integrator {
         self.state_passed
     }
 
+    /// The state check after a step: None when its last stage passed every
+    /// particle against the watched domain, else `state_check::check_state`
+    /// against `d` (the first fluid particle that fails, with why).
+    pub fn check_state(&self, p: &Particles, d: &Domain) -> Option<(usize, String)> {
+        if self.state_passed {
+            None
+        } else {
+            crate::state_check::check_state(p, d)
+        }
+    }
+
     /// Set the clock to t = 0, step 0 (after the relaxation) and drop the rates
     /// carried to the next predictor: the first step evaluates afresh.
     pub fn restart_clock(&mut self) {

@@ -43,8 +43,7 @@ pub fn relax(case: &Case, p: &mut Particles, integ: &mut Integrator, params: &So
             p.vx[i] *= keep;
             p.vz[i] *= keep;
         }
-        let fault = if integ.last_step_passed() { None } else { crate::state_check::check_state(p, &case.domain) };
-        if let Some((i, msg)) = fault {
+        if let Some((i, msg)) = integ.check_state(p, &case.domain) {
             return Err(SphError::Blowup { step: integ.step, t: integ.t, particle: p.id[i] as usize, phase: p.phase[i].name(), message: format!("during the relaxation before t = 0: {msg}") });
         }
         if !(ts.dt > 0.0) {

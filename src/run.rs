@@ -234,9 +234,7 @@ impl<'a> Session<'a> {
             let dt0 = *st.dt_first.get_or_insert(ts.dt);
             st.dt_min = st.dt_min.min(ts.dt);
             st.dt_max = st.dt_max.max(ts.dt);
-            // the last stage checked every particle; `check_state` names the first that failed
-            let fault = if integ.last_step_passed() { None } else { crate::state_check::check_state(p, &self.case.domain) };
-            if let Some((i, msg)) = fault {
+            if let Some((i, msg)) = integ.check_state(p, &self.case.domain) {
                 integ.restore_previous(p);
                 crate::rates::update_pressure(p, params);
                 failure = Some(SphError::Blowup { step: integ.step, t: integ.t, particle: p.id[i] as usize, phase: p.phase[i].name(), message: msg });

@@ -27,7 +27,6 @@ pub fn check_state(p: &Particles, d: &Domain) -> Option<(usize, String)> {
     })
 }
 
-
 /// Whether a fluid particle's state (x, z, vx, vz, ρ, p, C) passes
 /// [`check_state`]: finite, ρ > 0, inside the domain (for a pass that tests
 /// every particle on its way; `check_state` then names the first that fails).
