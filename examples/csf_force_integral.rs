@@ -9,7 +9,7 @@
 //! `cargo run --release --example csf_force_integral` (a few seconds); CSV on stdout.
 use twophase_sph::case::{build, load_case};
 use twophase_sph::neighbours::NeighbourList;
-use twophase_sph::physics::surface_tension::{half_plane_force, InterfaceFields};
+use twophase_sph::physics::surface_tension::{half_plane_force, InterfaceFields, InterfaceOptions};
 
 const CASE: &str = "verification/cases/laplace_drop.toml";
 const SIGMA: f64 = 1.0;
@@ -37,7 +37,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let n_water = (0..p.n_fluid).filter(|&i| p.phase[i] == twophase_sph::particles::Phase::Water).count();
                 for corr in [false, true] {
                     let mut f = InterfaceFields::default();
-                    f.compute(&p, &nl, h, corr);
+                    f.compute(&p, &nl, h, InterfaceOptions { curvature_correction: corr, ..Default::default() });
                     let (_, fz) = half_plane_force(&p, &f, SIGMA, 0.0);
                     let ratio = fz / (-2.0 * SIGMA);
                     println!("{r},{dx},{k:.4},{path},{corr},{n_water},{ratio:.5},{:.3}", 100.0 * (ratio - 1.0));

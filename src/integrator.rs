@@ -23,7 +23,7 @@ use crate::particles::{permute, Particles, ReorderScratch};
 use crate::physics::generalized_wall::GeneralizedWalls;
 use crate::physics::eos::{sound_speed, tait_pressure};
 use crate::physics::shepard::density_filter;
-use crate::physics::surface_tension::{InterfaceFields, Pairs};
+use crate::physics::surface_tension::{InterfaceFields, InterfaceOptions, Pairs};
 use crate::scheme::Scheme;
 use crate::symmetric_pass::PairBuffer;
 use crate::rates::{concentration_norms, density_gradients, evaluate_with, needs_kernel_values, needs_pair_kernel, needs_sound_speeds, particle_fields, AuxFields, Rate};
@@ -311,7 +311,7 @@ impl Integrator {
         let pairs = Pairs { p, nl: &self.nl, kernel: &self.kernel, volume: &self.volume };
         let st = &params.surface_tension;
         if st.sigma > 0.0 {
-            self.interface.compute_with(&pairs, params.h, st.curvature_correction);
+            self.interface.compute_with(&pairs, params.h, InterfaceOptions::of(st));
         }
         concentration_norms(&pairs, params, &mut self.conc_norm);
         density_gradients(&pairs, params, &mut self.density_gradient);

@@ -162,6 +162,11 @@ pub struct SurfaceTensionParams {
     /// ρ/ρ̄ keeps the total force and moves it onto the heavy phase). Default false.
     #[serde(default)]
     pub density_scaled: bool,
+    /// Divide the smoothed colour (12) by its kernel sum Σ_j V_j W_ij, so that it
+    /// is 1 throughout the water beside walls too (`physics::surface_tension`).
+    /// Default false; absent (false) in a run.json written before it existed.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub colour_normalised: bool,
 }
 
 /// Which discrete concentration equation (eqs. 21–23; `physics::concentration`)
@@ -320,6 +325,11 @@ pub struct SolverParams {
     /// false; absent (false) in a run.json written before it existed.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub riemann_diffusion_csf: bool,
+    /// κ_b [-] in place of κ_d for the pairs in the CSF band (either particle
+    /// flagged with an interface normal, σ > 0; `physics::riemann`). Default None
+    /// (κ_d there too); absent in a run.json written before it existed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub riemann_diffusion_band: Option<f64>,
     /// Time integrator. Default `Epec`; absent in a run.json written before it existed.
     #[serde(default, skip_serializing_if = "IntegratorKind::is_epec")]
     pub integrator: IntegratorKind,

@@ -38,7 +38,7 @@ fn write_frame(frames: &mut FrameWriter, integ: &mut Integrator, p: &Particles, 
     let ordered = p.to_setup_order();
     let extra = if st.sigma > 0.0 {
         integ.nl.update(p);
-        integ.interface.compute(p, &integ.nl, params.h, st.curvature_correction);
+        integ.interface.compute(p, &integ.nl, params.h, crate::physics::surface_tension::InterfaceOptions::of(&st));
         let f = &integ.interface;
         vec![
             OwnedColumn { header: "colour [-]", name: "colour", values: p.fluid_field_in_setup_order(&f.colour) },

@@ -245,6 +245,11 @@ fn new_numerics_options_are_checked() {
     // so has the CSF share of the Riemann diffusion, and it is a boolean
     assert_names(&err(BASE, &["numerics.riemann_diffusion_csf=true"]), "numerics.riemann_diffusion_csf", &["riemann"]);
     assert_names(&err(BASE, &["numerics.scheme=riemann", "numerics.chi=0", "numerics.riemann_diffusion_csf=1.5"]), "numerics.riemann_diffusion_csf", &[]);
+    // κ_b of the CSF band: a share in [0, 1], the Riemann scheme's, and only with a band (σ > 0)
+    assert_names(&err(BASE, &["numerics.scheme=riemann", "numerics.chi=0", "numerics.sigma=1", "numerics.riemann_diffusion_band=-1"]), "numerics.riemann_diffusion_band", &["[0, 1]"]);
+    assert_names(&err(BASE, &["numerics.sigma=1", "numerics.riemann_diffusion_band=0"]), "numerics.riemann_diffusion_band", &["riemann"]);
+    assert_names(&err(BASE, &["numerics.scheme=riemann", "numerics.chi=0", "numerics.riemann_diffusion_band=0"]), "numerics.riemann_diffusion_band", &["sigma"]);
+    assert_names(&err(BASE, &["numerics.csf_colour_normalised=true"]), "numerics.csf_colour_normalised", &["sigma"]);
     assert_names(&err(BASE, &["numerics.integrator=rk4"]), "numerics.integrator", &["epec", "pec"]);
 }
 

@@ -273,6 +273,13 @@ pub struct Numerics {
     /// (same total force). Not in the paper. Default false.
     #[serde(default)]
     pub csf_density_scaled: bool,
+    /// Divide the smoothed colour (12) by its kernel sum Σ_j V_j W_ij
+    /// (Shepard-normalised), so that it is 1 throughout the water beside a wall
+    /// too. As printed (false, the default), the truncated sum falls below 1 at a
+    /// wall, and a wall's water gets a normal and, at a corner, a curvature and a
+    /// CSF force (`docs/FINDINGS.md`). Not in the paper. Read only with σ > 0.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub csf_colour_normalised: bool,
     /// Background pressure P_b [Pa] in the momentum equation. Default 0.
     #[serde(default)]
     pub background_pressure: f64,
@@ -318,6 +325,13 @@ pub struct Numerics {
     /// `scheme = "riemann"` and σ > 0.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub riemann_diffusion_csf: bool,
+    /// κ_b [-] in place of κ_d for the pairs in the CSF band, where either
+    /// particle carries an interface normal (`physics::riemann`). Default: unset
+    /// (κ_d in the band too). 0 keeps the density diffusion out of the band, where
+    /// at rest ∇p balances the CSF force; with κ_d = 0, 1 keeps it in the band
+    /// only (`docs/FINDINGS.md`). Read only with `scheme = "riemann"` and σ > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub riemann_diffusion_band: Option<f64>,
     /// "epec" (default: the paper's predictor–corrector, the predictor from
     /// rate(φ^n), two evaluations per step) or "pec" (PySPH's default: the
     /// predictor from the previous step's rate(φ^{n−½}), one evaluation per step).

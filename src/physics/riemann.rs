@@ -31,6 +31,10 @@
 //! scales it (1 by default, 0 off). With `numerics.riemann_diffusion_csf` the CSF
 //! force's share is removed too: at rest ∇p = ρg + f_CSF, so within a phase
 //! (p_L − p_R)_d = p_i − p_j − (ρ̄ g + ½(f_i + f_j))·r_ij, f = ρ a_CSF (eq. 20), g = (0, −g).
+//! `numerics.riemann_diffusion_band` = κ_b takes κ_d's place for the pairs in the
+//! CSF band (either particle flagged with an interface normal, σ > 0): 0 keeps the
+//! diffusion out of the band, where at rest ∇p balances the CSF force; with
+//! κ_d = 0, κ_b = 1 keeps it in the band only.
 //!
 //! With `numerics.chi` > 0 the paper's interface term (8) is added between phases
 //! in the same form as in the paper's pair: R_ij = χ(ρ_l−ρ_g)/(ρ_l+ρ_g) times the
@@ -99,13 +103,26 @@ pub struct RiemannPair {
     /// The CSF force whose equilibrium share is removed from (p_L − p_R)_d
     /// (`numerics.riemann_diffusion_csf` with σ > 0; None otherwise).
     pub csf_share: Option<Csf>,
+    /// κ_b [-] in place of κ_d for the pairs in the CSF band
+    /// (`numerics.riemann_diffusion_band` with σ > 0; None: κ_d there too).
+    pub band: Option<f64>,
     pub phases: [PhaseConstants; 2],
 }
 
 impl RiemannPair {
     pub fn new(params: &SolverParams) -> Self {
         let csf_share = if params.riemann_diffusion_csf { Csf::from_params(params) } else { None };
-        Self { bracket: BracketContext::new(params), background_pressure: params.background_pressure, gravity: params.gravity, diffusion: params.riemann_diffusion, csf_share, phases: params.phases }
+        let band = params.riemann_diffusion_band.filter(|_| params.surface_tension.sigma > 0.0);
+        Self { bracket: BracketContext::new(params), background_pressure: params.background_pressure, gravity: params.gravity, diffusion: params.riemann_diffusion, csf_share, band, phases: params.phases }
+    }
+
+    /// The pair's diffusion coefficient: κ_b when i or j is in the CSF band, else κ_d.
+    #[inline(always)]
+    fn diffusion_of(&self, i: &Own, j: &Pair, f: &Fields) -> f64 {
+        match (self.band, f.interface) {
+            (Some(kb), Some(fields)) if fields.flag[i.i] || fields.flag[j.j] => kb,
+            _ => self.diffusion,
+        }
     }
 
     /// (p_L − p_R)_d within a phase: p_i − p_j less the equilibrium difference of
@@ -132,7 +149,7 @@ impl PairCore for RiemannPair {
         // along d = −r_ij/r: d·∇_iW = −F r
         let r = j.r2.sqrt();
         let (dx, dz) = (-j.rx / r, -j.rz / r);
-        let dp = if j.same { self.diffusion * self.diffused_difference(i, j, f) } else { 0.0 };
+        let dp = if j.same { self.diffusion_of(i, j, f) * self.diffused_difference(i, j, f) } else { 0.0 };
         let (ki, kj) = (&self.phases[i.phase], &self.phases[j.phase]);
         let l = Side { rho: i.rho, c: i.c, u: i.vx * dx + i.vz * dz, p: i.p };
         let rr = Side { rho: j.rho, c: f.sound(j.j, j.rho, kj), u: f.p.vx[j.j] * dx + f.p.vz[j.j] * dz, p: j.p };
@@ -146,9 +163,10 @@ impl PairCore for RiemannPair {
 
     fn describe(&self) -> String {
         format!(
-            "Riemann pair (Zhang, Hu & Adams 2017; Rezavand, Zhang & Hu 2020): p*, u* of the two-phase acoustic Riemann problem, limiter η = {LIMITER_ETA}, hydrostatic part removed within a phase{}{}; {}{}; P_b = {} Pa",
+            "Riemann pair (Zhang, Hu & Adams 2017; Rezavand, Zhang & Hu 2020): p*, u* of the two-phase acoustic Riemann problem, limiter η = {LIMITER_ETA}, hydrostatic part removed within a phase{}{}{}; {}{}; P_b = {} Pa",
             if self.csf_share.is_some() { ", and the CSF force's share" } else { "" },
             if self.diffusion != 1.0 { format!(", scaled by κ_d = {}", self.diffusion) } else { String::new() },
+            self.band.map_or_else(String::new, |kb| format!(", κ_b = {kb} in place of κ_d in the CSF band")),
             self.bracket.describe(),
             if self.bracket.chi_coef != 0.0 { format!("; the χ interface term (8) on 2(p* + P_b)/(ρ_iρ_j), χ(ρ_l−ρ_g)/(ρ_l+ρ_g) = {}", self.bracket.chi_coef) } else { String::new() },
             self.background_pressure
@@ -252,5 +270,28 @@ mod tests {
         assert!(plain.0 < 0.0, "{plain:?}");
         assert!(shared.0.abs() < 1e-9 * plain.0.abs(), "{shared:?} against {plain:?}");
         assert_eq!(plain.1, shared.1);
+    }
+
+    #[test]
+    fn kappa_b_replaces_kappa_d_for_the_pairs_in_the_csf_band_only() {
+        use crate::physics::surface_tension::InterfaceFields;
+        let mut params = riemann_params();
+        params.surface_tension.sigma = 1.0;
+        // i flagged (in the band), j not
+        let fields = |flag_i: bool| InterfaceFields { colour: vec![1.0; 2], nx: vec![0.0; 2], nz: vec![0.0; 2], nhx: vec![0.0; 2], nhz: vec![0.0; 2], flag: vec![flag_i, false], kappa: vec![0.0; 2] };
+        let (banded, bulk) = (fields(true), fields(false));
+        let rates = |kd: f64, kb: Option<f64>, f: &InterfaceFields| resting_water_pair(&SolverParams { riemann_diffusion: kd, riemann_diffusion_band: kb, ..params }, 300.0, 100.0, Some(f));
+        let full = rates(1.0, None, &banded);
+        assert!(full.0 < 0.0, "{full:?}");
+        assert_eq!(rates(1.0, Some(1.0), &banded), full);
+        // the band's own coefficient, whatever κ_d is
+        assert_eq!(rates(1.0, Some(0.0), &banded).0, 0.0);
+        assert!((rates(1.0, Some(0.5), &banded).0 - 0.5 * full.0).abs() < 1e-12 * full.0.abs());
+        assert_eq!(rates(0.0, Some(1.0), &banded).0, full.0);
+        // outside the band κ_d
+        assert_eq!(rates(1.0, Some(0.0), &bulk).0, full.0);
+        assert_eq!(rates(0.0, Some(1.0), &bulk).0, 0.0);
+        // and the momentum bracket does not depend on either
+        assert_eq!(rates(0.0, Some(0.0), &banded).1, full.1);
     }
 }

@@ -4,7 +4,10 @@
 //!
 //! - colour c = 1 on water, 0 on air, fixed;
 //! - smoothed colour (12), with the c_j the printed form drops:
-//!   `c̃_i = Σ_j (m_j/ρ_j) c_j W_ij` (j over all fluid particles, i included);
+//!   `c̃_i = Σ_j (m_j/ρ_j) c_j W_ij` (j over all fluid particles, i included); with
+//!   `numerics.csf_colour_normalised` divided by `Σ_j (m_j/ρ_j) W_ij`, so that c̃ = 1
+//!   throughout the water, beside a wall too, where the truncated sum of (12) falls
+//!   below 1 and puts a normal (and at a corner a curvature and a force) on the water;
 //! - normal (15): `n_i = Σ_j (m_j/ρ_j)(c̃_j − c̃_i) ∇_iW_ij` — the colour gradient,
 //!   so **n points from the air into the water** (its sign convention here);
 //! - filter (17)–(18), ε = 0.01/h: `N_i = 1, n̂_i = n_i/|n_i|` where |n_i| > ε, else 0;
@@ -37,6 +40,21 @@ pub struct Pairs<'a> {
     pub nl: &'a NeighbourList,
     pub kernel: &'a PairKernel,
     pub volume: &'a [f64],
+}
+
+/// How the interface fields are computed (`SurfaceTensionParams`' choices).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct InterfaceOptions {
+    /// Divide the curvature by Morris's neighbour-count correction.
+    pub curvature_correction: bool,
+    /// Divide the smoothed colour by its kernel sum Σ_j V_j W_ij.
+    pub colour_normalised: bool,
+}
+
+impl InterfaceOptions {
+    pub fn of(st: &SurfaceTensionParams) -> Self {
+        Self { curvature_correction: st.curvature_correction, colour_normalised: st.colour_normalised }
+    }
 }
 
 /// Per-particle interface fields, sized once and reused.
@@ -76,16 +94,16 @@ impl InterfaceFields {
     /// (three gather passes over the fluid neighbours), with the particle volumes
     /// and pair kernel values computed here (allocating; the time loop calls
     /// [`Self::compute_with`]).
-    pub fn compute(&mut self, p: &Particles, nl: &NeighbourList, h: f64, correction: bool) {
+    pub fn compute(&mut self, p: &Particles, nl: &NeighbourList, h: f64, opts: InterfaceOptions) {
         let mut volume = Vec::new();
         crate::particles::fluid_volumes(p, &mut volume);
         let mut kernel = PairKernel::default();
         kernel.compute(p, nl, h, true);
-        self.compute_with(&Pairs { p, nl, kernel: &kernel, volume: &volume }, h, correction);
+        self.compute_with(&Pairs { p, nl, kernel: &kernel, volume: &volume }, h, opts);
     }
 
     /// [`Self::compute`] given the pair kernel values (computed with W) and volumes.
-    pub fn compute_with(&mut self, pairs: &Pairs, h: f64, correction: bool) {
+    pub fn compute_with(&mut self, pairs: &Pairs, h: f64, opts: InterfaceOptions) {
         let Pairs { p, nl, kernel, volume } = *pairs;
         let n = p.n_fluid;
         self.resize(n);
@@ -93,14 +111,16 @@ impl InterfaceFields {
         let vol = |j: usize| volume[j];
         self.colour.par_iter_mut().enumerate().for_each(|(i, c)| {
             let mut s = vol(i) * colour_of(p.phase[i]) * w0;
+            let mut norm = vol(i) * w0;
             for (&j, &w) in nl.fluid(i).iter().zip(kernel.w(nl, i)) {
                 if w == 0.0 {
                     continue; // in the list's skin
                 }
                 let j = j as usize;
                 s += vol(j) * colour_of(p.phase[j]) * w;
+                norm += vol(j) * w;
             }
-            *c = s;
+            *c = if opts.colour_normalised { s / norm } else { s };
         });
         let colour = &self.colour;
         let eps = NORMAL_FILTER / h;
@@ -142,7 +162,7 @@ impl InterfaceFields {
                 div += f * ((nhx[j] - nhx[i]) * rx + (nhz[j] - nhz[i]) * rz);
                 shep += vol(j) * w;
             }
-            *k = if correction { div / shep } else { div };
+            *k = if opts.curvature_correction { div / shep } else { div };
         });
     }
 
@@ -253,7 +273,7 @@ mod tests {
         let mut nl = NeighbourList::new(2.0 * h, 0.0);
         nl.build(p);
         let mut f = InterfaceFields::default();
-        f.compute(p, &nl, h, corr);
+        f.compute(p, &nl, h, InterfaceOptions { curvature_correction: corr, ..Default::default() });
         f
     }
 
@@ -281,6 +301,51 @@ mod tests {
             }
             if interior_x && (p.z[i] - 0.1).abs() > 2.0 * h + dx && p.z[i] > 2.0 * h + dx && p.z[i] < 0.2 - 2.0 * h - dx {
                 assert!(!f.flag[i], "far from the interface the filter is off at z = {}", p.z[i]);
+            }
+        }
+    }
+
+    /// A block of water alone, as beside walls (which add nothing to the colour):
+    /// as printed its edges carry a normal and its corners a curvature; the
+    /// normalised colour is 1 throughout, and no particle is flagged. At a flat
+    /// interface the normalised colour keeps the normal and κ = 0.
+    #[test]
+    fn normalised_colour_puts_no_interface_on_a_waters_edge() {
+        let dx = 0.01;
+        let h = 1.3 * dx;
+        let mut water = Particles::default();
+        for j in 0..20 {
+            for i in 0..20 {
+                water.push_fluid((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx, 1000.0, 1000.0 * dx * dx, Phase::Water);
+            }
+        }
+        let fields_with = |p: &Particles, normalised: bool| {
+            let mut nl = NeighbourList::new(2.0 * h, 0.0);
+            nl.build(p);
+            let mut f = InterfaceFields::default();
+            f.compute(p, &nl, h, InterfaceOptions { curvature_correction: false, colour_normalised: normalised });
+            f
+        };
+        let printed = fields_with(&water, false);
+        let corner = 0; // the particle at (Δx/2, Δx/2)
+        let kappa_max = printed.kappa.iter().fold(0.0f64, |m, k| m.max(k.abs()));
+        assert!(printed.flag[corner] && printed.colour[corner] < 0.7 && kappa_max > 10.0, "c = {}, largest |κ| = {kappa_max} 1/m", printed.colour[corner]);
+        let normalised = fields_with(&water, true);
+        assert!(normalised.colour.iter().all(|&c| (c - 1.0).abs() < 1e-12));
+        assert!(normalised.flag.iter().all(|&f| !f) && normalised.kappa.iter().all(|&k| k == 0.0));
+        // a flat interface (water below z = 0.1, air above)
+        let mut p = Particles::default();
+        for j in 0..20 {
+            for i in 0..40 {
+                let z = (j as f64 + 0.5) * dx;
+                let (ph, rho0) = if z < 0.1 { (Phase::Water, 1000.0) } else { (Phase::Air, 1.2) };
+                p.push_fluid((i as f64 + 0.5) * dx, z, rho0, rho0 * dx * dx, ph);
+            }
+        }
+        let f = fields_with(&p, true);
+        for i in 0..p.n_fluid {
+            if p.x[i] > 5.0 * h && p.x[i] < 0.4 - 5.0 * h && (p.z[i] - 0.1).abs() < dx {
+                assert!(f.flag[i] && f.nhz[i] < -0.999_999 && f.kappa[i].abs() < 1e-6, "n̂ = ({}, {}), κ = {}", f.nhx[i], f.nhz[i], f.kappa[i]);
             }
         }
     }

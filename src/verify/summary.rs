@@ -66,13 +66,13 @@ pub fn param_pairs(s: &RunSummary) -> Vec<(String, String)> {
         ("delta_form".into(), if p.delta > 0.0 { enum_name(&p.delta_form) } else { "-".into() }),
         ("xsph [-]".into(), format!("{}", p.xsph)),
         ("artificial_stress [-]".into(), format!("{}", p.artificial_stress)),
-        ("riemann_diffusion [-]".into(), format!("{}{}", p.riemann_diffusion, if p.riemann_diffusion_csf { ", CSF share removed" } else { "" })),
+        ("riemann_diffusion [-]".into(), riemann_diffusion_of(p)),
         ("shepard_period [steps]".into(), format!("{}", p.shepard_period)),
         ("shepard_form".into(), enum_name(&p.shepard_form)),
         ("cfl [-]".into(), format!("{}", p.cfl)),
         ("integrator".into(), enum_name(&p.integrator)),
         ("g [m/s^2]".into(), format!("{}", p.gravity)),
-        ("sigma [N/m]".into(), format!("{}", p.surface_tension.sigma)),
+        ("sigma [N/m]".into(), format!("{}{}", p.surface_tension.sigma, if p.surface_tension.colour_normalised { ", colour normalised" } else { "" })),
         ("curvature_correction".into(), format!("{}", p.surface_tension.curvature_correction)),
         ("csf_density_scaled".into(), format!("{}", p.surface_tension.density_scaled)),
         ("background_pressure [Pa]".into(), format!("{}", p.background_pressure)),
@@ -90,6 +90,13 @@ fn wall_kappa(s: &RunSummary) -> String {
     } else {
         "-".into()
     }
+}
+
+/// κ_d of the Riemann scheme's density diffusion, with its CSF options where set.
+fn riemann_diffusion_of(p: &crate::params::SolverParams) -> String {
+    let share = if p.riemann_diffusion_csf { ", CSF share removed" } else { "" };
+    let band = p.riemann_diffusion_band.map_or_else(String::new, |kb| format!(", {kb} in the CSF band"));
+    format!("{}{share}{band}", p.riemann_diffusion)
 }
 
 /// The case's fluid lattice ("square" unless `numerics.lattice` says otherwise).
