@@ -270,17 +270,19 @@ mod tests {
     }
 
     fn fields(p: &Particles, h: f64, corr: bool) -> InterfaceFields {
+        fields_with(p, h, InterfaceOptions { curvature_correction: corr, ..Default::default() })
+    }
+
+    fn fields_with(p: &Particles, h: f64, opts: InterfaceOptions) -> InterfaceFields {
         let mut nl = NeighbourList::new(2.0 * h, 0.0);
         nl.build(p);
         let mut f = InterfaceFields::default();
-        f.compute(p, &nl, h, InterfaceOptions { curvature_correction: corr, ..Default::default() });
+        f.compute(p, &nl, h, opts);
         f
     }
 
-    #[test]
-    fn flat_interface_normal_points_into_water_with_unit_length() {
-        let dx = 0.01;
-        let h = 1.3 * dx;
+    /// Water below z = 0.1 m, air above, on a 40 × 20 lattice of spacing `dx` = 0.01 m.
+    fn flat_interface(dx: f64) -> Particles {
         let mut p = Particles::default();
         for j in 0..20 {
             for i in 0..40 {
@@ -289,6 +291,14 @@ mod tests {
                 p.push_fluid((i as f64 + 0.5) * dx, z, rho0, rho0 * dx * dx, ph);
             }
         }
+        p
+    }
+
+    #[test]
+    fn flat_interface_normal_points_into_water_with_unit_length() {
+        let dx = 0.01;
+        let h = 1.3 * dx;
+        let p = flat_interface(dx);
         let f = fields(&p, h, false);
         for i in 0..p.n_fluid {
             // lateral edges (no periodicity) tilt n̂ within 2h of them, and κ within 4h
@@ -319,30 +329,16 @@ mod tests {
                 water.push_fluid((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx, 1000.0, 1000.0 * dx * dx, Phase::Water);
             }
         }
-        let fields_with = |p: &Particles, normalised: bool| {
-            let mut nl = NeighbourList::new(2.0 * h, 0.0);
-            nl.build(p);
-            let mut f = InterfaceFields::default();
-            f.compute(p, &nl, h, InterfaceOptions { curvature_correction: false, colour_normalised: normalised });
-            f
-        };
-        let printed = fields_with(&water, false);
+        let normalised_opts = InterfaceOptions { curvature_correction: false, colour_normalised: true };
+        let printed = fields(&water, h, false);
         let corner = 0; // the particle at (Δx/2, Δx/2)
         let kappa_max = printed.kappa.iter().fold(0.0f64, |m, k| m.max(k.abs()));
         assert!(printed.flag[corner] && printed.colour[corner] < 0.7 && kappa_max > 10.0, "c = {}, largest |κ| = {kappa_max} 1/m", printed.colour[corner]);
-        let normalised = fields_with(&water, true);
+        let normalised = fields_with(&water, h, normalised_opts);
         assert!(normalised.colour.iter().all(|&c| (c - 1.0).abs() < 1e-12));
         assert!(normalised.flag.iter().all(|&f| !f) && normalised.kappa.iter().all(|&k| k == 0.0));
-        // a flat interface (water below z = 0.1, air above)
-        let mut p = Particles::default();
-        for j in 0..20 {
-            for i in 0..40 {
-                let z = (j as f64 + 0.5) * dx;
-                let (ph, rho0) = if z < 0.1 { (Phase::Water, 1000.0) } else { (Phase::Air, 1.2) };
-                p.push_fluid((i as f64 + 0.5) * dx, z, rho0, rho0 * dx * dx, ph);
-            }
-        }
-        let f = fields_with(&p, true);
+        let p = flat_interface(dx);
+        let f = fields_with(&p, h, normalised_opts);
         for i in 0..p.n_fluid {
             if p.x[i] > 5.0 * h && p.x[i] < 0.4 - 5.0 * h && (p.z[i] - 0.1).abs() < dx {
                 assert!(f.flag[i] && f.nhz[i] < -0.999_999 && f.kappa[i].abs() < 1e-6, "n̂ = ({}, {}), κ = {}", f.nhx[i], f.nhz[i], f.kappa[i]);
