@@ -128,12 +128,16 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
     };
     riemann_only(n.riemann_diffusion != 1.0, "numerics.riemann_diffusion")?;
     riemann_only(n.riemann_diffusion_csf, "numerics.riemann_diffusion_csf")?;
-    check(!n.csf_colour_normalised || n.sigma > 0.0, file, "numerics.csf_colour_normalised", || "applies with numerics.sigma > 0 only (the colour function is the CSF force's)".to_string())?;
+    // the options that act on the CSF force's interface fields, set away from their defaults
+    let sigma_only = |set: bool, field: &str| {
+        check(!set || n.sigma > 0.0, file, field, || "applies with numerics.sigma > 0 only (it acts on the CSF force's colour function and band)".to_string())
+    };
+    sigma_only(n.csf_colour_normalised, "numerics.csf_colour_normalised")?;
     if let Some(kb) = n.riemann_diffusion_band {
         check(kb.is_finite() && (0.0..=1.0).contains(&kb), file, "numerics.riemann_diffusion_band", || format!("{kb} must be in [0, 1] (κ_d of the pairs in the CSF band: 1 Zhang et al.'s, 0 none)"))?;
-        riemann_only(true, "numerics.riemann_diffusion_band")?;
-        check(n.sigma > 0.0, file, "numerics.riemann_diffusion_band", || "applies with numerics.sigma > 0 only (the band is where the CSF force acts)".to_string())?;
     }
+    riemann_only(n.riemann_diffusion_band.is_some(), "numerics.riemann_diffusion_band")?;
+    sigma_only(n.riemann_diffusion_band.is_some(), "numerics.riemann_diffusion_band")?;
     check(n.artificial_stress.is_finite() && (0.0..=1.0).contains(&n.artificial_stress), file, "numerics.artificial_stress", || {
         format!("{} must be in [0, 1] (Monaghan's ε; 0.2 is his value)", n.artificial_stress)
     })?;
