@@ -248,6 +248,28 @@ impl DeltaForm {
     }
 }
 
+/// The velocity jump of the Riemann scheme's wall dissipation
+/// (`numerics.riemann_wall_jump`; `physics::riemann_wall`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RiemannWallJump {
+    /// Along the pair direction d = (r_k − r_i)/r, u_R = −u_L (default; every
+    /// committed run): a fluid particle sliding along a wall approaches the dummies
+    /// ahead of it and is pushed back along d, a tangential drag.
+    #[default]
+    Pair,
+    /// Along the dummy's wall normal n_k: jump 2 v_i·(−n_k), the dissipative
+    /// pressure applied along n_k (the form SPHinXsys's fluid–wall terms evaluate),
+    /// so tangential motion meets no dissipation.
+    Normal,
+}
+
+impl RiemannWallJump {
+    pub fn is_pair(&self) -> bool {
+        *self == RiemannWallJump::Pair
+    }
+}
+
 /// How a step advances the state (`numerics.integrator`; `crate::integrator`).
 /// Both are the predictor–corrector φ^{n+1} = φ^n + Δt·rate(φ^{n+½}); they differ in
 /// the rates of the predictor φ^{n+½} = φ^n + ½Δt·rate(·), in PySPH's names:
@@ -330,6 +352,10 @@ pub struct SolverParams {
     /// (κ_d there too); absent in a run.json written before it existed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub riemann_diffusion_band: Option<f64>,
+    /// Velocity jump of the Riemann scheme's wall dissipation. Default `Pair`;
+    /// absent in a run.json written before it existed.
+    #[serde(default, skip_serializing_if = "RiemannWallJump::is_pair")]
+    pub riemann_wall_jump: RiemannWallJump,
     /// Time integrator. Default `Epec`; absent in a run.json written before it existed.
     #[serde(default, skip_serializing_if = "IntegratorKind::is_epec")]
     pub integrator: IntegratorKind,

@@ -109,7 +109,7 @@ impl Scheme {
         out.push(match &self.walls {
             Walls::Repulsive(w) => w.describe(),
             Walls::Adami => AdamiWalls::describe(&self.params),
-            Walls::Mirror => MirrorWalls::describe(),
+            Walls::Mirror => MirrorWalls::describe(self.params.riemann_wall_jump),
         });
         if let Some(c) = &self.csf {
             out.push(c.describe());

@@ -251,6 +251,10 @@ fn new_numerics_options_are_checked() {
     assert_names(&err(BASE, &["numerics.scheme=riemann", "numerics.chi=0", "numerics.riemann_diffusion_band=0"]), "numerics.riemann_diffusion_band", &["sigma"]);
     assert_names(&err(BASE, &["numerics.csf_colour_normalised=true"]), "numerics.csf_colour_normalised", &["sigma"]);
     assert_names(&err(BASE, &["numerics.integrator=rk4"]), "numerics.integrator", &["epec", "pec"]);
+    // the Riemann walls' velocity jump: one of two forms, the Riemann scheme's only
+    assert_names(&err(BASE, &["numerics.scheme=riemann", "numerics.chi=0", "numerics.riemann_wall_jump=tangent"]), "numerics.riemann_wall_jump", &["pair", "normal"]);
+    assert_names(&err(BASE, &["numerics.riemann_wall_jump=normal"]), "numerics.riemann_wall_jump", &["riemann"]);
+    assert_names(&err(BASE, &["numerics.scheme=riemann", "numerics.chi=0", "numerics.wall_model=repulsive", "numerics.riemann_wall_jump=normal"]), "numerics.riemann_wall_jump", &["adami"]);
 }
 
 #[test]

@@ -332,6 +332,13 @@ pub struct Numerics {
     /// only (`docs/FINDINGS.md`). Read only with `scheme = "riemann"` and σ > 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub riemann_diffusion_band: Option<f64>,
+    /// "pair" (default: the Riemann wall dissipation's velocity jump along the
+    /// pair direction, u_R = −u_L) or "normal" (along the dummy's wall normal, the
+    /// dissipative pressure applied along it, as SPHinXsys's fluid–wall terms:
+    /// no dissipation from sliding along a wall; `physics::riemann_wall`). Read
+    /// only with `scheme = "riemann"`.
+    #[serde(default, skip_serializing_if = "crate::params::RiemannWallJump::is_pair")]
+    pub riemann_wall_jump: crate::params::RiemannWallJump,
     /// "epec" (default: the paper's predictor–corrector, the predictor from
     /// rate(φ^n), two evaluations per step) or "pec" (PySPH's default: the
     /// predictor from the previous step's rate(φ^{n−½}), one evaluation per step).

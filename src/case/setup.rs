@@ -259,6 +259,7 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
         riemann_diffusion: n.riemann_diffusion,
         riemann_diffusion_csf: n.riemann_diffusion_csf,
         riemann_diffusion_band: n.riemann_diffusion_band,
+        riemann_wall_jump: n.riemann_wall_jump,
         integrator: n.integrator,
         wall_model: n.wall_model,
         wall: WallParams {

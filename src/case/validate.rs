@@ -120,14 +120,18 @@ pub fn validate(c: &Case, file: &str) -> Result<()> {
     check(n.riemann_diffusion.is_finite() && (0.0..=1.0).contains(&n.riemann_diffusion), file, "numerics.riemann_diffusion", || {
         format!("{} must be in [0, 1] (1: the Riemann scheme's density diffusion as Zhang et al. 2017, 0: off)", n.riemann_diffusion)
     })?;
-    // the options of the Riemann scheme's density diffusion, set away from their defaults
+    // the options of the Riemann scheme's density diffusion and walls, set away from their defaults
     let riemann_only = |set: bool, field: &str| {
         check(!set || n.scheme == crate::params::SchemeKind::Riemann, file, field, || {
-            "applies to scheme = \"riemann\" only (the paper's scheme has no density diffusion in u*)".to_string()
+            "applies to scheme = \"riemann\" only (an option of its interface state: the paper's scheme has no u*, p*)".to_string()
         })
     };
     riemann_only(n.riemann_diffusion != 1.0, "numerics.riemann_diffusion")?;
     riemann_only(n.riemann_diffusion_csf, "numerics.riemann_diffusion_csf")?;
+    riemann_only(!n.riemann_wall_jump.is_pair(), "numerics.riemann_wall_jump")?;
+    check(n.riemann_wall_jump.is_pair() || n.wall_model == crate::params::WallModel::Adami, file, "numerics.riemann_wall_jump", || {
+        "acts on the Riemann scheme's mirrored walls only: needs numerics.wall_model = \"adami\"".to_string()
+    })?;
     // the options that act on the CSF force's interface fields, set away from their defaults
     let sigma_only = |set: bool, field: &str| {
         check(!set || n.sigma > 0.0, file, field, || "applies with numerics.sigma > 0 only (it acts on the CSF force's colour function and band)".to_string())

@@ -331,6 +331,7 @@ pub(crate) mod tests {
             riemann_diffusion: 1.0,
             riemann_diffusion_csf: false,
             riemann_diffusion_band: None,
+            riemann_wall_jump: crate::params::RiemannWallJump::Pair,
             integrator: Default::default(),
             continuity: ContinuityForm::Volume,
             scheme: Default::default(),

@@ -24,9 +24,17 @@
 //! hydrostatic difference is removed from the density diffusion as within a
 //! phase, so u* = 0 on the wall. Viscosity: the fluid's form with v_k = 0
 //! (no-slip), as in the Adami model; none from a free-slip segment's dummies.
+//!
+//! The dissipative part of p* (β's term) takes its velocity jump along the pair
+//! direction by default (`numerics.riemann_wall_jump = "pair"`), so a particle
+//! sliding along a wall approaches the dummies ahead of it and is pushed back
+//! along d: a tangential drag, also on free-slip walls. With `"normal"` the jump
+//! is 2 v_i·(−n_k) along the dummy's wall normal n_k and the dissipative pressure
+//! acts along n_k (the form SPHinXsys's fluid–wall terms evaluate); the pressure
+//! part stays along d.
 
 use crate::kernel::{Wendland, SUPPORT};
-use crate::params::SolverParams;
+use crate::params::{RiemannWallJump, SolverParams};
 use crate::particles::Particles;
 use crate::physics::generalized_wall::{add_wall_sums, WallSums};
 use crate::physics::momentum::{bracket_with, BracketContext};
@@ -67,15 +75,32 @@ pub fn riemann_wall_terms(fi: &Own, walls: &[u32], p: &Particles, params: &Solve
         let wall = Side { rho: fi.rho, c: fi.c, u: -u, p: p_k };
         let star = interface_state(&l, &wall, 0.0);
         s.drho += 2.0 * fi.rho * vol * (u - star.u) * (-f * r);
+        // p* along d, and with the normal jump the dissipative pressure apart
+        let (p_star, normal_dissipation) = match params.riemann_wall_jump {
+            RiemannWallJump::Pair => (star.p, 0.0),
+            RiemannWallJump::Normal => {
+                let still = interface_state(&Side { u: 0.0, ..l }, &Side { u: 0.0, ..wall }, 0.0).p;
+                let u_n = -(fi.vx * p.nx[w] + fi.vz * p.nz[w]);
+                let jump = interface_state(&Side { u: u_n, p: 0.0, ..l }, &Side { u: -u_n, p: 0.0, ..wall }, 0.0).p;
+                (still, jump)
+            }
+        };
         let v_dot_r = fi.vx * rx + fi.vz * rz;
         let pair = ViscousPair { nu_i: k.nu, nu_j: k.nu, rho_i: fi.rho, rho_j: fi.rho, v_dot_r, r2 };
         // the fluid's own bracket; the mirror's sound speed and density are i's
         let ctx = if p.is_slip(w) { &slip_ctx } else { &ctx };
-        let bracket = bracket_with(ctx, 2.0 * (star.p + params.background_pressure) / (fi.rho * fi.rho), &pair, || fi.c);
+        let bracket = bracket_with(ctx, 2.0 * (p_star + params.background_pressure) / (fi.rho * fi.rho), &pair, || fi.c);
         // m_k = ρ_k V_k = ρ_i V_i
         let m = fi.rho * vol;
         s.ax -= m * bracket * f * rx;
         s.az -= m * bracket * f * rz;
+        if normal_dissipation != 0.0 {
+            // along n_k with the kernel gradient's magnitude: a dummy straight
+            // behind the wall (r_ik = r n_k) gets the pair form's force
+            let g = m * 2.0 * normal_dissipation / (fi.rho * fi.rho) * f * r;
+            s.ax -= g * p.nx[w];
+            s.az -= g * p.nz[w];
+        }
         s.visc_speed = s.visc_speed.max(h * v_dot_r.abs() / (r2 + eta2));
     }
     s
@@ -89,8 +114,12 @@ pub struct MirrorWalls<'a> {
 
 impl MirrorWalls<'_> {
     /// What the walls are, for a scheme's description.
-    pub fn describe() -> String {
-        "mirrored walls through the fluid's Riemann problem (Zhang, Hu & Adams 2017, §3.3), Adami dummy layers".to_string()
+    pub fn describe(jump: RiemannWallJump) -> String {
+        let along = match jump {
+            RiemannWallJump::Pair => "the pair direction",
+            RiemannWallJump::Normal => "the wall normal",
+        };
+        format!("mirrored walls through the fluid's Riemann problem (Zhang, Hu & Adams 2017, §3.3), Adami dummy layers, the dissipation's velocity jump along {along}")
     }
 }
 
@@ -126,5 +155,44 @@ mod tests {
         assert_eq!(s.drho, 0.0);
         assert!(s.ax.abs() < 1e-9 * s.az.abs(), "{s:?}");
         assert!(s.az > 0.0, "{s:?}");
+    }
+
+    /// A floor of dummies with a particle at its own pressure at height z.
+    fn floor_and_particle(z: f64, vx: f64, vz: f64) -> (Particles, Own, Vec<u32>) {
+        use crate::particles::Phase;
+        let dx = crate::physics::generalized_wall::tests::params().dx;
+        let mut p = Particles::default();
+        p.push_fluid(0.0, z, 1000.0, 1000.0 * dx * dx, Phase::Water);
+        for layer in 0..3 {
+            for c in -4i32..=4 {
+                p.push_wall(c as f64 * dx, -(0.5 + layer as f64) * dx, 0.0, 1.0);
+            }
+        }
+        let walls: Vec<u32> = (1..p.len() as u32).collect();
+        let fi = Own { i: 0, x: 0.0, z, vx, vz, rho: 1000.0, p: 500.0, m: 1000.0 * dx * dx, c: 20.0, phase: 0 };
+        (p, fi, walls)
+    }
+
+    /// Sliding along a floor: the pair jump drags the particle back (the dummies
+    /// ahead are approached), the normal jump leaves no tangential force beyond
+    /// the viscous one; approaching the floor, both push it back up.
+    #[test]
+    fn the_normal_jump_has_no_tangential_drag_the_pair_jump_has() {
+        let base = crate::physics::generalized_wall::tests::params();
+        let dx = base.dx;
+        let inviscid = |jump: RiemannWallJump| SolverParams { riemann_wall_jump: jump, phases: base.phases.map(|k| crate::params::PhaseConstants { nu: 0.0, ..k }), ..base };
+        let (p, fi, walls) = floor_and_particle(0.5 * dx, 2.0, 0.0);
+        let pair = riemann_wall_terms(&fi, &walls, &p, &inviscid(RiemannWallJump::Pair));
+        let normal = riemann_wall_terms(&fi, &walls, &p, &inviscid(RiemannWallJump::Normal));
+        assert!(pair.ax < 0.0, "{pair:?}");
+        assert!(normal.ax.abs() < 1e-9 * pair.ax.abs(), "{normal:?} against {pair:?}");
+        // at rest the two forms are one
+        let (p, still, walls) = floor_and_particle(0.5 * dx, 0.0, 0.0);
+        assert_eq!(riemann_wall_terms(&still, &walls, &p, &inviscid(RiemannWallJump::Pair)), riemann_wall_terms(&still, &walls, &p, &inviscid(RiemannWallJump::Normal)));
+        let (p, falling, walls) = floor_and_particle(0.5 * dx, 0.0, -2.0);
+        let at_rest = riemann_wall_terms(&still, &walls, &p, &inviscid(RiemannWallJump::Normal));
+        let normal = riemann_wall_terms(&falling, &walls, &p, &inviscid(RiemannWallJump::Normal));
+        let pair = riemann_wall_terms(&falling, &walls, &p, &inviscid(RiemannWallJump::Pair));
+        assert!(normal.az > at_rest.az && pair.az > at_rest.az, "{normal:?} {pair:?} against {at_rest:?}");
     }
 }

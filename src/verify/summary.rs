@@ -55,7 +55,7 @@ pub fn param_pairs(s: &RunSummary) -> Vec<(String, String)> {
         ("nu_water [m^2/s]".into(), num(p.phases[0].nu)),
         ("nu_air [m^2/s]".into(), num(p.phases[1].nu)),
         ("chi [-]".into(), format!("{}", p.chi)),
-        ("wall_model".into(), enum_name(&p.wall_model)),
+        ("wall_model".into(), format!("{}{}", enum_name(&p.wall_model), if p.riemann_wall_jump.is_pair() { "" } else { ", Riemann jump along the wall normal" })),
         ("wall_tangential".into(), enum_name(&p.wall.tangential)),
         ("wall_kappa [-]".into(), wall_kappa(s)),
         ("lattice".into(), lattice_of(s)),
