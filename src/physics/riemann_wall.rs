@@ -73,23 +73,23 @@ pub fn riemann_wall_terms(fi: &Own, walls: &[u32], p: &Particles, params: &Solve
         let p_k = fi.p + fi.rho * params.gravity * rz;
         let p_k = if fi.phase == HEAVY_PHASE { p_k.max(fi.p.min(0.0)) } else { p_k };
         let wall = Side { rho: fi.rho, c: fi.c, u: -u, p: p_k };
-        let star = interface_state(&l, &wall, 0.0);
-        s.drho += 2.0 * fi.rho * vol * (u - star.u) * (-f * r);
-        // p* along d, and with the normal jump the dissipative pressure apart
-        let (p_star, normal_dissipation) = match params.riemann_wall_jump {
-            RiemannWallJump::Pair => (star.p, 0.0),
+        // p* along d (with the normal jump without its dissipation, which is taken
+        // apart along n_k); u* = 0 either way, the two sides' impedances being equal
+        let (star, normal_dissipation) = match params.riemann_wall_jump {
+            RiemannWallJump::Pair => (interface_state(&l, &wall, 0.0), 0.0),
             RiemannWallJump::Normal => {
-                let still = interface_state(&Side { u: 0.0, ..l }, &Side { u: 0.0, ..wall }, 0.0).p;
+                let still = interface_state(&Side { u: 0.0, ..l }, &Side { u: 0.0, ..wall }, 0.0);
                 let u_n = -(fi.vx * p.nx[w] + fi.vz * p.nz[w]);
                 let jump = interface_state(&Side { u: u_n, p: 0.0, ..l }, &Side { u: -u_n, p: 0.0, ..wall }, 0.0).p;
                 (still, jump)
             }
         };
+        s.drho += 2.0 * fi.rho * vol * (u - star.u) * (-f * r);
         let v_dot_r = fi.vx * rx + fi.vz * rz;
         let pair = ViscousPair { nu_i: k.nu, nu_j: k.nu, rho_i: fi.rho, rho_j: fi.rho, v_dot_r, r2 };
         // the fluid's own bracket; the mirror's sound speed and density are i's
         let ctx = if p.is_slip(w) { &slip_ctx } else { &ctx };
-        let bracket = bracket_with(ctx, 2.0 * (p_star + params.background_pressure) / (fi.rho * fi.rho), &pair, || fi.c);
+        let bracket = bracket_with(ctx, 2.0 * (star.p + params.background_pressure) / (fi.rho * fi.rho), &pair, || fi.c);
         // m_k = ρ_k V_k = ρ_i V_i
         let m = fi.rho * vol;
         s.ax -= m * bracket * f * rx;
