@@ -6,6 +6,12 @@
 //! from that commit). An `SPH_GIT_HASH` in the build environment wins (as both
 //! hashes, clean); without git (a source copy) there is none. Reruns when HEAD,
 //! the checked-out branch or a source moves.
+//!
+//! The checkpoint code version itself is a hash of those sources' contents
+//! (`SPH_SOURCE_HASH`, FNV-1a 64 over each file's path and bytes, in path order),
+//! so that a checkpoint resumes with any build of the same sources: a commit
+//! that touches only docs or reports does not strand a long run, and an
+//! uncommitted change to the sources does.
 
 use std::process::Command;
 
@@ -18,7 +24,50 @@ fn git(args: &[&str]) -> Option<String> {
     (o.status.success() && !s.is_empty()).then_some(s)
 }
 
+/// FNV-1a 64 offset basis and prime (as `output::checkpoint::fnv1a`).
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
+
+fn fnv1a(h: u64, bytes: &[u8]) -> u64 {
+    bytes.iter().fold(h, |h, &b| (h ^ u64::from(b)).wrapping_mul(FNV_PRIME))
+}
+
+/// Every file under `path` (or `path` itself), relative paths with `/`.
+fn files_under(path: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+    match std::fs::read_dir(path) {
+        Ok(entries) => {
+            for e in entries.flatten() {
+                files_under(&e.path(), out);
+            }
+        }
+        Err(_) if path.is_file() => out.push(path.to_path_buf()),
+        Err(_) => {}
+    }
+}
+
+/// FNV-1a 64 over the sources: per file its path, its length and its bytes, in
+/// path order; None when a source cannot be read.
+fn source_hash() -> Option<u64> {
+    let mut files = Vec::new();
+    for s in SOURCES {
+        files_under(std::path::Path::new(s), &mut files);
+    }
+    let mut names: Vec<(String, std::path::PathBuf)> = files.into_iter().map(|f| (f.to_string_lossy().replace('\\', "/"), f)).collect();
+    names.sort();
+    let mut h = FNV_OFFSET;
+    for (name, f) in names {
+        let bytes = std::fs::read(&f).ok()?;
+        h = fnv1a(h, name.as_bytes());
+        h = fnv1a(h, &(bytes.len() as u64).to_le_bytes());
+        h = fnv1a(h, &bytes);
+    }
+    Some(h)
+}
+
 fn main() {
+    if let Some(h) = source_hash() {
+        println!("cargo:rustc-env=SPH_SOURCE_HASH={h:016x}");
+    }
     println!("cargo:rerun-if-env-changed=SPH_GIT_HASH");
     let given = std::env::var("SPH_GIT_HASH").ok().filter(|h| !h.is_empty());
     let (short, full, dirty) = match given {

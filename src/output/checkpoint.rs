@@ -45,12 +45,14 @@ const EXTENSION: &str = "sph";
 const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
 
-/// The code that writes and may resume a checkpoint: the crate version, plus
-/// `+COMMIT` when built from a git checkout (`build.rs`; an `SPH_GIT_HASH` in
-/// the build environment overrides it).
+/// The code that writes and may resume a checkpoint: the crate version plus
+/// `+src.HASH`, the hash of the sources' contents the binary was built from
+/// (`build.rs`: `src/`, `build.rs`, `Cargo.toml`, `Cargo.lock`), so that any
+/// build of the same sources resumes it, whatever commit or work tree it came
+/// from.
 pub fn code_version() -> String {
-    match option_env!("SPH_GIT_HASH") {
-        Some(h) if !h.is_empty() => format!("{}+{h}", env!("CARGO_PKG_VERSION")),
+    match option_env!("SPH_SOURCE_HASH") {
+        Some(h) if !h.is_empty() => format!("{}+src.{h}", env!("CARGO_PKG_VERSION")),
         _ => env!("CARGO_PKG_VERSION").to_string(),
     }
 }
@@ -215,6 +217,14 @@ mod tests {
             std::f64::consts::PI * 1e-17,
         ];
         Checkpoint { code_version: code_version(), case_fingerprint: "abc".into(), case: serde_json::json!({"a": 1}), step: 7, state: values }
+    }
+
+    #[test]
+    fn the_code_version_names_the_sources_contents() {
+        // built from this tree, whose sources build.rs can read
+        let v = code_version();
+        let hash = v.strip_prefix(concat!(env!("CARGO_PKG_VERSION"), "+src.")).unwrap_or_else(|| panic!("{v}"));
+        assert!(hash.len() == 16 && hash.bytes().all(|b| b.is_ascii_hexdigit()), "{v}");
     }
 
     #[test]
