@@ -32,7 +32,7 @@ fn fnv1a(h: u64, bytes: &[u8]) -> u64 {
     bytes.iter().fold(h, |h, &b| (h ^ u64::from(b)).wrapping_mul(FNV_PRIME))
 }
 
-/// Every file under `path` (or `path` itself), relative paths with `/`.
+/// Every file under `path`, or `path` itself when it is a file.
 fn files_under(path: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
     match std::fs::read_dir(path) {
         Ok(entries) => {

@@ -58,7 +58,6 @@ pub struct NeighbourList {
     /// Per entry (i, j) of a fluid neighbour j < i: the index of the entry (j, i)
     /// in j's list; [`NO_MIRROR`] for every other entry.
     mirror: Vec<u32>,
-    cursor: Vec<u32>,
     /// Whether builds fill [`Self::mirrors`] (only the symmetric force pass reads
     /// them; [`Self::set_mirrored`]).
     mirrored: bool,
@@ -172,28 +171,23 @@ impl NeighbourList {
         self.moved = None;
     }
 
-    /// [`Self::mirror`] of every entry, by one pass over the lists: they are
-    /// symmetric (j is in i's list exactly when i is in j's, the test
+    /// [`Self::mirror`] of every entry, each found apart (in parallel): the lists
+    /// are symmetric (j is in i's list exactly when i is in j's, the test
     /// |r_i − r_j|² < radius² being exact under the swap) and each fluid part
-    /// ascending, so visiting the rows j = 0, 1, … in turn meets the entries (j, i),
-    /// j < i, in the order in which i's list holds (i, j).
+    /// ascending, so the entry (j, i) of an entry (i, j), j < i, is where i
+    /// stands in j's fluid part, found by bisection.
     fn build_mirrors(&mut self, n: usize) {
+        let (items, owner, start, fluid_end) = (&self.items, &self.owner, &self.start, &self.fluid_end);
         self.mirror.clear();
-        self.mirror.resize(self.items.len(), NO_MIRROR);
-        // next unfilled entry (i, j < i) of each row
-        self.cursor.clear();
-        self.cursor.extend_from_slice(&self.start[..n]);
-        for j in 0..n {
-            for k in self.start[j]..self.fluid_end[j] {
-                let i = self.items[k as usize] as usize;
-                if i > j {
-                    let c = &mut self.cursor[i];
-                    debug_assert_eq!(self.items[*c as usize] as usize, j, "neighbour lists are symmetric");
-                    self.mirror[*c as usize] = k;
-                    *c += 1;
-                }
+        self.mirror.resize(items.len(), NO_MIRROR);
+        self.mirror.par_iter_mut().enumerate().for_each(|(k, m)| {
+            let (i, j) = (owner[k], items[k] as usize);
+            if j < n && (j as u32) < i {
+                let (from, to) = (start[j] as usize, fluid_end[j] as usize);
+                let pos = items[from..to].binary_search(&i).expect("neighbour lists are symmetric");
+                *m = (from + pos) as u32;
             }
-        }
+        });
     }
 
     /// The state to save (see [`NeighbourState`]).
@@ -350,7 +344,7 @@ impl SkinTest<'_> {
 impl HeapBytes for NeighbourList {
     fn heap_bytes(&self) -> usize {
         let chunks: usize = self.chunks.iter().map(|(a, b, w)| vec_bytes(a) + vec_bytes(b) + vec_bytes(w)).sum();
-        vec_bytes(&self.start) + vec_bytes(&self.fluid_end) + vec_bytes(&self.items) + vec_bytes(&self.owner) + vec_bytes(&self.mirror) + vec_bytes(&self.cursor) + vec_bytes(&self.x_ref) + vec_bytes(&self.z_ref) + self.cells.heap_bytes() + chunks + vec_bytes(&self.chunks)
+        vec_bytes(&self.start) + vec_bytes(&self.fluid_end) + vec_bytes(&self.items) + vec_bytes(&self.owner) + vec_bytes(&self.mirror) + vec_bytes(&self.x_ref) + vec_bytes(&self.z_ref) + self.cells.heap_bytes() + chunks + vec_bytes(&self.chunks)
     }
 }
 
