@@ -144,20 +144,7 @@ impl NeighbourList {
                 lens.push(((items.len() - first) as u32, nf as u32));
             }
         });
-        self.start.clear();
-        self.fluid_end.clear();
-        self.items.clear();
-        self.owner.clear();
-        self.start.push(0);
-        for (c, (items, lens, _)) in self.chunks[..n_chunks].iter().enumerate() {
-            for (k, &(len, nf)) in lens.iter().enumerate() {
-                let s = *self.start.last().unwrap_or(&0);
-                self.fluid_end.push(s + nf);
-                self.start.push(s + len);
-                self.owner.extend(std::iter::repeat_n((c * BUILD_CHUNK + k) as u32, len as usize));
-            }
-            self.items.extend_from_slice(items);
-        }
+        self.join_chunks(n);
         if self.mirrored {
             self.build_mirrors(n);
         } else {
@@ -169,6 +156,49 @@ impl NeighbourList {
         self.z_ref.extend_from_slice(&p.z[..n]);
         self.builds += 1;
         self.moved = None;
+    }
+
+    /// The compressed rows from the build tasks' buffers, each task's share
+    /// copied in parallel into its place (the offsets are the prefix sums of the
+    /// tasks' lengths, so the rows are those of a serial join).
+    fn join_chunks(&mut self, n: usize) {
+        let chunks = &self.chunks[..n.div_ceil(BUILD_CHUNK)];
+        let total: usize = chunks.iter().map(|(items, _, _)| items.len()).sum();
+        self.items.resize(total, 0);
+        self.owner.resize(total, 0);
+        self.start.resize(n + 1, 0);
+        self.fluid_end.resize(n, 0);
+        self.start[0] = 0;
+        // each task's slices of the outputs: its entries, and its rows' ends
+        let mut parts = Vec::with_capacity(chunks.len());
+        let (mut items, mut owner) = (&mut self.items[..], &mut self.owner[..]);
+        let (mut ends, mut fluid_ends) = (&mut self.start[1..], &mut self.fluid_end[..]);
+        let mut offset = 0u32;
+        for (c, (task_items, lens, _)) in chunks.iter().enumerate() {
+            let (it, rest) = std::mem::take(&mut items).split_at_mut(task_items.len());
+            items = rest;
+            let (ow, rest) = std::mem::take(&mut owner).split_at_mut(task_items.len());
+            owner = rest;
+            let (en, rest) = std::mem::take(&mut ends).split_at_mut(lens.len());
+            ends = rest;
+            let (fe, rest) = std::mem::take(&mut fluid_ends).split_at_mut(lens.len());
+            fluid_ends = rest;
+            parts.push((c, offset, it, ow, en, fe));
+            offset += task_items.len() as u32;
+        }
+        parts.into_par_iter().for_each(|(c, offset, it, ow, en, fe)| {
+            let (task_items, lens, _) = &chunks[c];
+            it.copy_from_slice(task_items);
+            let mut s = offset;
+            let mut local = 0usize;
+            for (k, &(len, nf)) in lens.iter().enumerate() {
+                fe[k] = s + nf;
+                s += len;
+                en[k] = s;
+                ow[local..local + len as usize].fill((c * BUILD_CHUNK + k) as u32);
+                local += len as usize;
+            }
+        });
     }
 
     /// [`Self::mirror`] of every entry, each found apart (in parallel): the lists
