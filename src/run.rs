@@ -51,15 +51,6 @@ fn write_frame(frames: &mut FrameWriter, integ: &mut Integrator, p: &Particles, 
     Ok(())
 }
 
-/// Whether the time loop's pool has as many threads as the machine has cores,
-/// leaving none to the frame writer's thread: then the pool formats each
-/// frame's text itself, in parallel, rather than have the writer's formatting
-/// preempt one of its threads while the others wait for it.
-fn pool_leaves_no_core() -> bool {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    rayon::current_num_threads() >= cores
-}
-
 /// When to write checkpoints: after a step once `every_steps` steps or
 /// `every_seconds` of wall time have passed since the last one (or the start).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -156,7 +147,6 @@ impl<'a> Session<'a> {
         checkpoint::remove_all(&opts.out)?;
         let mut frames = FrameWriter::new(&opts.out)?;
         frames.vtu = opts.vtu;
-        frames.format_in_pool = pool_leaves_no_core();
         let mut integ = Integrator::new(&p, &params);
         integ.watch_domain(case.domain);
         let relax_start = Instant::now();
@@ -183,8 +173,7 @@ impl<'a> Session<'a> {
         let saved = crate::resume::load(case, initial, &opts.out)?;
         let mut integ = Integrator::from_state(&saved.particles, &params, &saved.integrator);
         integ.watch_domain(case.domain);
-        let mut frames = FrameWriter::resume(&opts.out, saved.run.frames.clone(), opts.vtu)?;
-        frames.format_in_pool = pool_leaves_no_core();
+        let frames = FrameWriter::resume(&opts.out, saved.run.frames.clone(), opts.vtu)?;
         let summary = opts.out.join("run.json");
         if summary.exists() {
             std::fs::remove_file(&summary).map_err(|e| SphError::io(&summary, e))?;

@@ -58,6 +58,7 @@ pub struct NeighbourList {
     /// Per entry (i, j) of a fluid neighbour j < i: the index of the entry (j, i)
     /// in j's list; [`NO_MIRROR`] for every other entry.
     mirror: Vec<u32>,
+    cursor: Vec<u32>,
     /// Whether builds fill [`Self::mirrors`] (only the symmetric force pass reads
     /// them; [`Self::set_mirrored`]).
     mirrored: bool,
@@ -144,7 +145,20 @@ impl NeighbourList {
                 lens.push(((items.len() - first) as u32, nf as u32));
             }
         });
-        self.join_chunks(n);
+        self.start.clear();
+        self.fluid_end.clear();
+        self.items.clear();
+        self.owner.clear();
+        self.start.push(0);
+        for (c, (items, lens, _)) in self.chunks[..n_chunks].iter().enumerate() {
+            for (k, &(len, nf)) in lens.iter().enumerate() {
+                let s = *self.start.last().unwrap_or(&0);
+                self.fluid_end.push(s + nf);
+                self.start.push(s + len);
+                self.owner.extend(std::iter::repeat_n((c * BUILD_CHUNK + k) as u32, len as usize));
+            }
+            self.items.extend_from_slice(items);
+        }
         if self.mirrored {
             self.build_mirrors(n);
         } else {
@@ -158,66 +172,28 @@ impl NeighbourList {
         self.moved = None;
     }
 
-    /// The compressed rows from the build tasks' buffers, each task's share
-    /// copied in parallel into its place (the offsets are the prefix sums of the
-    /// tasks' lengths, so the rows are those of a serial join).
-    fn join_chunks(&mut self, n: usize) {
-        let chunks = &self.chunks[..n.div_ceil(BUILD_CHUNK)];
-        let total: usize = chunks.iter().map(|(items, _, _)| items.len()).sum();
-        self.items.resize(total, 0);
-        self.owner.resize(total, 0);
-        self.start.resize(n + 1, 0);
-        self.fluid_end.resize(n, 0);
-        self.start[0] = 0;
-        // each task's slices of the outputs: its entries, and its rows' ends
-        let mut parts = Vec::with_capacity(chunks.len());
-        let (mut items, mut owner) = (&mut self.items[..], &mut self.owner[..]);
-        let (mut ends, mut fluid_ends) = (&mut self.start[1..], &mut self.fluid_end[..]);
-        let mut offset = 0u32;
-        for (c, (task_items, lens, _)) in chunks.iter().enumerate() {
-            let (it, rest) = std::mem::take(&mut items).split_at_mut(task_items.len());
-            items = rest;
-            let (ow, rest) = std::mem::take(&mut owner).split_at_mut(task_items.len());
-            owner = rest;
-            let (en, rest) = std::mem::take(&mut ends).split_at_mut(lens.len());
-            ends = rest;
-            let (fe, rest) = std::mem::take(&mut fluid_ends).split_at_mut(lens.len());
-            fluid_ends = rest;
-            parts.push((c, offset, it, ow, en, fe));
-            offset += task_items.len() as u32;
-        }
-        parts.into_par_iter().for_each(|(c, offset, it, ow, en, fe)| {
-            let (task_items, lens, _) = &chunks[c];
-            it.copy_from_slice(task_items);
-            let mut s = offset;
-            let mut local = 0usize;
-            for (k, &(len, nf)) in lens.iter().enumerate() {
-                fe[k] = s + nf;
-                s += len;
-                en[k] = s;
-                ow[local..local + len as usize].fill((c * BUILD_CHUNK + k) as u32);
-                local += len as usize;
-            }
-        });
-    }
-
-    /// [`Self::mirror`] of every entry, each found apart (in parallel): the lists
-    /// are symmetric (j is in i's list exactly when i is in j's, the test
+    /// [`Self::mirror`] of every entry, by one pass over the lists: they are
+    /// symmetric (j is in i's list exactly when i is in j's, the test
     /// |r_i − r_j|² < radius² being exact under the swap) and each fluid part
-    /// ascending, so the entry (j, i) of an entry (i, j), j < i, is where i
-    /// stands in j's fluid part, found by bisection.
+    /// ascending, so visiting the rows j = 0, 1, … in turn meets the entries (j, i),
+    /// j < i, in the order in which i's list holds (i, j).
     fn build_mirrors(&mut self, n: usize) {
-        let (items, owner, start, fluid_end) = (&self.items, &self.owner, &self.start, &self.fluid_end);
         self.mirror.clear();
-        self.mirror.resize(items.len(), NO_MIRROR);
-        self.mirror.par_iter_mut().enumerate().for_each(|(k, m)| {
-            let (i, j) = (owner[k], items[k] as usize);
-            if j < n && (j as u32) < i {
-                let (from, to) = (start[j] as usize, fluid_end[j] as usize);
-                let pos = items[from..to].binary_search(&i).expect("neighbour lists are symmetric");
-                *m = (from + pos) as u32;
+        self.mirror.resize(self.items.len(), NO_MIRROR);
+        // next unfilled entry (i, j < i) of each row
+        self.cursor.clear();
+        self.cursor.extend_from_slice(&self.start[..n]);
+        for j in 0..n {
+            for k in self.start[j]..self.fluid_end[j] {
+                let i = self.items[k as usize] as usize;
+                if i > j {
+                    let c = &mut self.cursor[i];
+                    debug_assert_eq!(self.items[*c as usize] as usize, j, "neighbour lists are symmetric");
+                    self.mirror[*c as usize] = k;
+                    *c += 1;
+                }
             }
-        });
+        }
     }
 
     /// The state to save (see [`NeighbourState`]).
@@ -374,7 +350,7 @@ impl SkinTest<'_> {
 impl HeapBytes for NeighbourList {
     fn heap_bytes(&self) -> usize {
         let chunks: usize = self.chunks.iter().map(|(a, b, w)| vec_bytes(a) + vec_bytes(b) + vec_bytes(w)).sum();
-        vec_bytes(&self.start) + vec_bytes(&self.fluid_end) + vec_bytes(&self.items) + vec_bytes(&self.owner) + vec_bytes(&self.mirror) + vec_bytes(&self.x_ref) + vec_bytes(&self.z_ref) + self.cells.heap_bytes() + chunks + vec_bytes(&self.chunks)
+        vec_bytes(&self.start) + vec_bytes(&self.fluid_end) + vec_bytes(&self.items) + vec_bytes(&self.owner) + vec_bytes(&self.mirror) + vec_bytes(&self.cursor) + vec_bytes(&self.x_ref) + vec_bytes(&self.z_ref) + self.cells.heap_bytes() + chunks + vec_bytes(&self.chunks)
     }
 }
 

@@ -2,15 +2,12 @@
 //! `DIR/frames.pvd` rewritten after each frame (so it always lists complete frames
 //! only). Frames are formatted and written (each file to a temporary name, fsynced,
 //! renamed) by a writer thread, so the time loop does not wait on the disk; at most
-//! [`QUEUED`] frames wait for it. Where the time loop's pool leaves no core to
-//! that thread ([`FrameWriter::format_in_pool`]), the pool formats each frame's
-//! CSV text in parallel before handing it over (the same text), so that the
-//! thread's formatting does not stall the pool's threads. [`FrameWriter::flush`] waits until every frame
+//! [`QUEUED`] frames wait for it. [`FrameWriter::flush`] waits until every frame
 //! handed over is on disk (before a checkpoint or `run.json` names them) and
 //! returns the first write error; a write after an error returns that error.
 
 use super::atomic::write_atomic;
-use super::frames::{frame_csv_parallel, frame_csv_with, ExtraColumn};
+use super::frames::{frame_csv_with, ExtraColumn};
 use super::vtu::{pvd_document, vtu_document};
 use crate::error::{Result, SphError};
 use crate::particles::Particles;
@@ -34,8 +31,6 @@ struct Job {
     index: usize,
     particles: Particles,
     extra: Vec<OwnedColumn>,
-    /// The CSV text, when the pool formatted it (None: the writer formats it).
-    csv: Option<String>,
     /// The `.pvd` entries up to and including this frame, the last one naming its
     /// `.vtu` file (when `.vtu` is on).
     pvd: Option<Vec<(f64, String)>>,
@@ -57,9 +52,6 @@ pub struct FrameWriter {
     entries: Vec<(f64, String)>,
     /// Also write `.vtu` files (default true).
     pub vtu: bool,
-    /// Format each frame's CSV text in the caller's rayon pool, in parallel
-    /// (default false: the writer thread formats it).
-    pub format_in_pool: bool,
     worker: Option<Worker>,
     /// The first write error, returned by every later call.
     failed: Option<String>,
@@ -71,18 +63,9 @@ impl std::fmt::Debug for FrameWriter {
     }
 }
 
-/// Borrowed views of a frame's extra columns.
-fn columns(extra: &[OwnedColumn]) -> Vec<ExtraColumn<'_>> {
-    extra.iter().map(|c| ExtraColumn { header: c.header, name: c.name, values: &c.values }).collect()
-}
-
 fn write_job(dir: &Path, job: &Job) -> Result<()> {
-    let cols = columns(&job.extra);
-    let csv = match &job.csv {
-        Some(text) => std::borrow::Cow::Borrowed(text.as_str()),
-        None => std::borrow::Cow::Owned(frame_csv_with(&job.particles, &cols)),
-    };
-    write_atomic(&dir.join(frame_name(job.index, "csv")), csv.as_bytes())?;
+    let cols: Vec<ExtraColumn> = job.extra.iter().map(|c| ExtraColumn { header: c.header, name: c.name, values: &c.values }).collect();
+    write_atomic(&dir.join(frame_name(job.index, "csv")), frame_csv_with(&job.particles, &cols).as_bytes())?;
     if let Some((pvd, (_, vtu))) = job.pvd.as_ref().and_then(|e| Some((e, e.last()?))) {
         write_atomic(&dir.join(vtu), &vtu_document(&job.particles, &cols))?;
         write_atomic(&dir.join("frames.pvd"), pvd_document(pvd).as_bytes())?;
@@ -95,7 +78,7 @@ impl FrameWriter {
     pub fn new(dir: &Path) -> Result<Self> {
         let frames = dir.join("frames");
         std::fs::create_dir_all(&frames).map_err(|e| SphError::io(&frames, e))?;
-        Ok(Self { dir: dir.to_path_buf(), entries: Vec::new(), vtu: true, format_in_pool: false, worker: None, failed: None })
+        Ok(Self { dir: dir.to_path_buf(), entries: Vec::new(), vtu: true, worker: None, failed: None })
     }
 
     /// Continue a series whose first frames are `entries` ((time [s], `.vtu`
@@ -144,8 +127,7 @@ impl FrameWriter {
         let index = self.entries.len();
         let name = if self.vtu { frame_name(index, "vtu") } else { String::new() };
         self.entries.push((t, name));
-        let csv = self.format_in_pool.then(|| frame_csv_parallel(&particles, &columns(&extra)));
-        let job = Job { index, particles, extra, csv, pvd: self.vtu.then(|| self.entries.clone()) };
+        let job = Job { index, particles, extra, pvd: self.vtu.then(|| self.entries.clone()) };
         let worker = match &self.worker {
             Some(w) => w,
             None => {
@@ -218,27 +200,6 @@ mod tests {
         assert_eq!(pvd.matches("<DataSet").count(), 5, "{pvd}");
         assert_eq!(w.count(), 5);
         std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn frames_formatted_in_the_pool_are_the_writers() {
-        let dirs = [false, true].map(|pool| {
-            let dir = std::env::temp_dir().join(format!("sph_frame_writer_pool_{pool}_{}", std::process::id()));
-            let mut w = FrameWriter::new(&dir).unwrap();
-            w.format_in_pool = pool;
-            for k in 0..3 {
-                w.write(particles(k as f64 / 3.0), 0.1 * k as f64, vec![OwnedColumn { header: "colour [-]", name: "colour", values: vec![1.0 / (k + 1) as f64] }]).unwrap();
-            }
-            w.flush().unwrap();
-            dir
-        });
-        for k in 0..3 {
-            for ext in ["csv", "vtu"] {
-                let name = format!("frames/frame_{k:05}.{ext}");
-                assert_eq!(std::fs::read(dirs[0].join(&name)).unwrap(), std::fs::read(dirs[1].join(&name)).unwrap(), "{name}");
-            }
-        }
-        dirs.iter().for_each(|d| std::fs::remove_dir_all(d).unwrap());
     }
 
     #[test]

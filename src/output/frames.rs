@@ -18,67 +18,30 @@ pub fn frame_csv(p: &Particles) -> String {
     frame_csv_with(p, &[])
 }
 
-/// Rows per task when the pool formats a frame ([`frame_csv_parallel`]).
-pub const ROWS_PER_TASK: usize = 512;
-
-/// Bytes reserved per row and per extra column of a row.
-const ROW_BYTES: usize = 110;
-const EXTRA_BYTES: usize = 14;
-
 /// The CSV text of one frame with extra columns after the standard ones.
 pub fn frame_csv_with(p: &Particles, extra: &[ExtraColumn]) -> String {
-    let mut s = String::with_capacity(64 + p.len() * (ROW_BYTES + EXTRA_BYTES * extra.len()));
-    push_header(&mut s, extra);
-    push_rows(&mut s, p, extra, 0..p.len());
-    s
-}
-
-/// [`frame_csv_with`]'s text, its rows formatted by the rayon pool in tasks of
-/// [`ROWS_PER_TASK`] and joined in order (for a time loop that leaves no core
-/// to the frame writer's thread).
-pub fn frame_csv_parallel(p: &Particles, extra: &[ExtraColumn]) -> String {
-    use rayon::prelude::*;
-    let n = p.len();
-    let parts: Vec<String> = (0..n.div_ceil(ROWS_PER_TASK))
-        .into_par_iter()
-        .map(|c| {
-            let rows = c * ROWS_PER_TASK..((c + 1) * ROWS_PER_TASK).min(n);
-            let mut s = String::with_capacity(rows.len() * (ROW_BYTES + EXTRA_BYTES * extra.len()));
-            push_rows(&mut s, p, extra, rows);
-            s
-        })
-        .collect();
-    let mut s = String::with_capacity(64 + parts.iter().map(String::len).sum::<usize>());
-    push_header(&mut s, extra);
-    parts.iter().for_each(|part| s.push_str(part));
-    s
-}
-
-fn push_header(s: &mut String, extra: &[ExtraColumn]) {
+    let mut s = String::with_capacity(64 + p.len() * (110 + 14 * extra.len()));
     s.push_str(CSV_HEADER);
     for c in extra {
         s.push(',');
         s.push_str(c.header);
     }
     s.push('\n');
-}
-
-/// The rows of particles `rows`.
-fn push_rows(s: &mut String, p: &Particles, extra: &[ExtraColumn], rows: std::ops::Range<usize>) {
-    for i in rows {
+    for i in 0..p.len() {
         for v in [p.x[i], p.z[i], p.vx[i], p.vz[i], p.rho[i], p.p[i]] {
-            push_exp(s, v);
+            push_exp(&mut s, v);
             s.push(',');
         }
         s.push_str(p.phase[i].name());
         s.push(',');
-        push_exp(s, p.conc[i]);
+        push_exp(&mut s, p.conc[i]);
         for c in extra {
             s.push(',');
-            push_exp(s, c.at(i));
+            push_exp(&mut s, c.at(i));
         }
         s.push('\n');
     }
+    s
 }
 
 /// Read a frame CSV written by [`frame_csv`] back into particles (positions,
@@ -160,20 +123,5 @@ mod tests {
         assert_eq!(lines[0], format!("{CSV_HEADER},colour [-]"));
         assert!(lines[1].ends_with(",water,0e0,1e0"));
         assert!(lines[2].ends_with(",wall,0e0,0e0"), "walls get 0: {}", lines[2]);
-    }
-
-    #[test]
-    fn the_pool_formats_the_same_text() {
-        let mut p = Particles::default();
-        let n = 3 * ROWS_PER_TASK + 17;
-        for k in 0..n {
-            let u = k as f64 / n as f64;
-            p.push_fluid(u, (7.0 * u).sin(), 1000.0 + u, 1.0 / 3.0, if k % 5 == 0 { Phase::Air } else { Phase::Water });
-        }
-        p.push_wall(0.0, 0.0, 0.0, 1.0);
-        let c: Vec<f64> = (0..n).map(|k| (k as f64).sqrt()).collect();
-        let extra = [ExtraColumn { header: "colour [-]", name: "colour", values: &c }];
-        assert_eq!(frame_csv_parallel(&p, &extra), frame_csv_with(&p, &extra));
-        assert_eq!(frame_csv_parallel(&Particles::default(), &[]), frame_csv(&Particles::default()));
     }
 }
