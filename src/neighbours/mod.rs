@@ -75,38 +75,8 @@ pub struct NeighbourList {
     /// moved them ([`Self::set_moved`]); None: test the positions.
     moved: Option<bool>,
     cells: CellList,
-    /// Per build task: its neighbour indices, per particle (list length, fluid
-    /// part), and the wall neighbours of the particle at hand.
-    chunks: Vec<(Vec<u32>, Vec<(u32, u32)>, Vec<u32>)>,
-}
-
-/// Element moves an insertion sort may make per element before
-/// [`sort_nearly_sorted`] hands the rest to the general sort.
-const INSERTION_MOVES_PER_ITEM: usize = 4;
-
-/// Sort distinct indices ascending: an insertion sort, linear in the length
-/// plus the inversions, for the lists a cell scan yields in nearly cell order
-/// (each cell's points ascend; the particles are re-sorted by cell every few
-/// builds), and `sort_unstable` once the inversions exceed
-/// [`INSERTION_MOVES_PER_ITEM`] per element. The result is the sorted slice
-/// either way.
-fn sort_nearly_sorted(v: &mut [u32]) {
-    let mut budget = INSERTION_MOVES_PER_ITEM * v.len();
-    for k in 1..v.len() {
-        let x = v[k];
-        let mut m = k;
-        while m > 0 && v[m - 1] > x {
-            if budget == 0 {
-                v[m] = x;
-                v.sort_unstable();
-                return;
-            }
-            budget -= 1;
-            v[m] = v[m - 1];
-            m -= 1;
-        }
-        v[m] = x;
-    }
+    /// Per build task: its neighbour indices and, per particle, (list length, fluid part).
+    chunks: Vec<(Vec<u32>, Vec<(u32, u32)>)>,
 }
 
 impl NeighbourList {
@@ -123,26 +93,20 @@ impl NeighbourList {
         self.chunks.resize_with(n_chunks, Default::default);
         let cells = &self.cells;
         let r2 = self.radius * self.radius;
-        self.chunks.par_iter_mut().enumerate().for_each(|(c, (items, lens, walls))| {
+        self.chunks.par_iter_mut().enumerate().for_each(|(c, (items, lens))| {
             items.clear();
             lens.clear();
             for i in c * BUILD_CHUNK..((c + 1) * BUILD_CHUNK).min(n) {
                 let first = items.len();
-                // fluid and wall neighbours apart: every wall index exceeds every
-                // fluid one, so the two parts sorted and joined are the sorted list
-                walls.clear();
                 cells.neighbours_of(p.x[i], p.z[i], r2, |j| {
-                    if (j as usize) >= n {
-                        walls.push(j);
-                    } else if j as usize != i {
+                    if j as usize != i {
                         items.push(j);
                     }
                 });
-                sort_nearly_sorted(&mut items[first..]);
-                sort_nearly_sorted(walls);
-                let nf = items.len() - first;
-                items.extend_from_slice(walls);
-                lens.push(((items.len() - first) as u32, nf as u32));
+                let list = &mut items[first..];
+                list.sort_unstable();
+                let nf = list.partition_point(|&j| (j as usize) < n);
+                lens.push((list.len() as u32, nf as u32));
             }
         });
         self.start.clear();
@@ -150,7 +114,7 @@ impl NeighbourList {
         self.items.clear();
         self.owner.clear();
         self.start.push(0);
-        for (c, (items, lens, _)) in self.chunks[..n_chunks].iter().enumerate() {
+        for (c, (items, lens)) in self.chunks[..n_chunks].iter().enumerate() {
             for (k, &(len, nf)) in lens.iter().enumerate() {
                 let s = *self.start.last().unwrap_or(&0);
                 self.fluid_end.push(s + nf);
@@ -349,42 +313,7 @@ impl SkinTest<'_> {
 
 impl HeapBytes for NeighbourList {
     fn heap_bytes(&self) -> usize {
-        let chunks: usize = self.chunks.iter().map(|(a, b, w)| vec_bytes(a) + vec_bytes(b) + vec_bytes(w)).sum();
+        let chunks: usize = self.chunks.iter().map(|(a, b)| vec_bytes(a) + vec_bytes(b)).sum();
         vec_bytes(&self.start) + vec_bytes(&self.fluid_end) + vec_bytes(&self.items) + vec_bytes(&self.owner) + vec_bytes(&self.mirror) + vec_bytes(&self.cursor) + vec_bytes(&self.x_ref) + vec_bytes(&self.z_ref) + self.cells.heap_bytes() + chunks + vec_bytes(&self.chunks)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::sort_nearly_sorted;
-
-    #[test]
-    fn the_nearly_sorted_sort_sorts_any_order() {
-        let mut x = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            x
-        };
-        for len in [0usize, 1, 2, 3, 17, 40, 90] {
-            for swaps in [0usize, 1, 3, 10, 1000] {
-                // ascending distinct indices, then `swaps` random transpositions
-                let mut v: Vec<u32> = (0..len as u32).map(|k| 3 * k + (next() % 3) as u32).collect();
-                for _ in 0..swaps.min(len * len) {
-                    if len > 1 {
-                        let (a, b) = ((next() % len as u64) as usize, (next() % len as u64) as usize);
-                        v.swap(a, b);
-                    }
-                }
-                let mut want = v.clone();
-                want.sort_unstable();
-                sort_nearly_sorted(&mut v);
-                assert_eq!(v, want, "length {len}, {swaps} swaps");
-            }
-        }
-        let mut reversed: Vec<u32> = (0..64).rev().collect();
-        sort_nearly_sorted(&mut reversed);
-        assert_eq!(reversed, (0..64).collect::<Vec<_>>());
     }
 }
