@@ -24,13 +24,9 @@ fn git(args: &[&str]) -> Option<String> {
     (o.status.success() && !s.is_empty()).then_some(s)
 }
 
-/// FNV-1a 64 offset basis and prime (as `output::checkpoint::fnv1a`).
-const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
-const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
-
-fn fnv1a(h: u64, bytes: &[u8]) -> u64 {
-    bytes.iter().fold(h, |h, &b| (h ^ u64::from(b)).wrapping_mul(FNV_PRIME))
-}
+/// FNV-1a 64, the checkpoints' own.
+#[path = "src/output/fnv.rs"]
+mod fnv;
 
 /// Every file under `path`, or `path` itself when it is a file.
 fn files_under(path: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
@@ -54,12 +50,12 @@ fn source_hash() -> Option<u64> {
     }
     let mut names: Vec<(String, std::path::PathBuf)> = files.into_iter().map(|f| (f.to_string_lossy().replace('\\', "/"), f)).collect();
     names.sort();
-    let mut h = FNV_OFFSET;
+    let mut h = fnv::OFFSET;
     for (name, f) in names {
         let bytes = std::fs::read(&f).ok()?;
-        h = fnv1a(h, name.as_bytes());
-        h = fnv1a(h, &(bytes.len() as u64).to_le_bytes());
-        h = fnv1a(h, &bytes);
+        h = fnv::continue_over(h, name.as_bytes());
+        h = fnv::continue_over(h, &(bytes.len() as u64).to_le_bytes());
+        h = fnv::continue_over(h, &bytes);
     }
     Some(h)
 }

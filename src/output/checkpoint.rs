@@ -41,9 +41,6 @@ pub const DIR_NAME: &str = "checkpoints";
 /// File-name prefix and extension of a checkpoint.
 const PREFIX: &str = "checkpoint_";
 const EXTENSION: &str = "sph";
-/// FNV-1a 64 offset basis and prime.
-const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
-const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
 
 /// The code that writes and may resume a checkpoint: the crate version plus
 /// `+src.HASH`, the hash of the sources' contents the binary was built from
@@ -57,10 +54,9 @@ pub fn code_version() -> String {
     }
 }
 
-/// FNV-1a 64 of `bytes` (a checksum against truncation and bit rot, not a
-/// cryptographic hash).
+/// FNV-1a 64 of `bytes` (`super::fnv`).
 pub fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(FNV_OFFSET, |h, &b| (h ^ u64::from(b)).wrapping_mul(FNV_PRIME))
+    super::fnv::continue_over(super::fnv::OFFSET, bytes)
 }
 
 /// Everything a checkpoint holds. `S` is the resumable state (`resume::Saved`).

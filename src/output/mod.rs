@@ -8,6 +8,7 @@ pub mod atomic;
 pub mod checkpoint;
 pub mod columns;
 pub mod float_text;
+pub mod fnv;
 pub mod frame_writer;
 pub mod frames;
 pub mod run_summary;
