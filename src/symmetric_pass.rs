@@ -59,48 +59,67 @@ pub fn applies(scheme: &Scheme) -> bool {
     core(scheme).is_some()
 }
 
+/// Fluid particles whose pairs one task of the pair pass computes (small enough
+/// that a case of a few thousand particles splits into dozens of tasks).
+const TASK_ROWS: usize = 64;
+
 /// The rates of every fluid particle, as `rates::Pass::run` computes them.
 pub fn run<W: WallTerm>(nl: &NeighbourList, fields: &Fields, scheme: &Scheme, core: &PaperPair, walls: &W, buf: &mut PairBuffer, out: &mut [Rate]) {
     let phases = &scheme.params.phases;
-    let (items, owners, mirrors) = (nl.items(), nl.owners(), nl.mirrors());
+    let (items, mirrors) = (nl.items(), nl.mirrors());
     let n = fields.p.n_fluid;
     let (h, eta2) = (scheme.params.h, scheme.eta2);
     buf.shared.resize(items.len(), SharedPair::default());
-    // each pair once, at its entry (i, j) with i < j (fluid j only)
-    buf.shared.par_iter_mut().enumerate().for_each(|(k, sh)| {
-        let (i, j) = (owners[k] as usize, items[k] as usize);
-        if j >= n || j < i {
-            return;
+    // each pair once, at its entry (i, j) with i < j: the tail of i's fluid row
+    // (ascending); the tasks' rows own disjoint runs of slots
+    let mut tasks = Vec::with_capacity(n.div_ceil(TASK_ROWS));
+    let (mut rest, mut at) = (&mut buf.shared[..], 0);
+    for first in (0..n).step_by(TASK_ROWS) {
+        let end = nl.offset((first + TASK_ROWS).min(n));
+        let (slots, tail) = std::mem::take(&mut rest).split_at_mut(end - at);
+        tasks.push((first, slots));
+        (rest, at) = (tail, end);
+    }
+    tasks.into_par_iter().for_each(|(first, slots)| {
+        let base = nl.offset(first);
+        for i in first..(first + TASK_ROWS).min(n) {
+            let own = fields.own(i, phases);
+            let row = nl.fluid(i);
+            let from = row.partition_point(|&j| (j as usize) <= i);
+            let off = nl.offset(i) - base;
+            for (sh, &j) in slots[off + from..off + row.len()].iter_mut().zip(&row[from..]) {
+                let pair = fields.pair(&own, j as usize, &scheme.grad, scheme.r_max2);
+                *sh = SharedPair {
+                    bracket: core.symmetric_bracket(&own, &pair, fields),
+                    gx: pair.gx,
+                    gz: pair.gz,
+                    v_dot_grad: pair.v_dot_grad,
+                    visc_speed: pair.cfl_speed(h, eta2),
+                };
+            }
         }
-        let own = fields.own(i, phases);
-        let pair = fields.pair(&own, j, &scheme.grad, scheme.r_max2);
-        *sh = SharedPair {
-            bracket: core.symmetric_bracket(&own, &pair, fields),
-            gx: pair.gx,
-            gz: pair.gz,
-            v_dot_grad: pair.v_dot_grad,
-            visc_speed: pair.cfl_speed(h, eta2),
-        };
     });
     let (shared, p) = (&buf.shared, fields.p);
     out.par_iter_mut().enumerate().for_each(|(i, rate)| {
         let own = fields.own(i, phases);
         let mut s = Sums::default();
-        let (from, to) = (nl.offset(i), nl.offset(i) + nl.fluid(i).len());
-        for k in from..to {
-            let j = items[k] as usize;
-            let (sh, gx, gz) = if j > i {
-                let sh = &shared[k];
-                (sh, sh.gx, sh.gz)
-            } else {
-                let sh = &shared[mirrors[k] as usize];
-                (sh, -sh.gx, -sh.gz)
-            };
-            let (m, rho) = (p.mass[j], p.rho[j]);
+        let (row, from) = (nl.fluid(i), nl.offset(i));
+        let mut add = |j: u32, sh: &SharedPair, gx: f64, gz: f64| {
+            let (m, rho) = (p.mass[j as usize], p.rho[j as usize]);
             s.drho += crate::physics::continuity::continuity_term(core.continuity, m, own.rho, rho, sh.v_dot_grad);
             s.ax -= m * sh.bracket * gx;
             s.az -= m * sh.bracket * gz;
             s.visc_speed = s.visc_speed.max(sh.visc_speed);
+        };
+        // in row order: the neighbours below i (their pair at the mirror entry,
+        // ∇W negated), then those above (at the entry itself)
+        let mid = row.partition_point(|&j| (j as usize) < i);
+        for (&j, &k) in row[..mid].iter().zip(&mirrors[from..from + mid]) {
+            let sh = &shared[k as usize];
+            add(j, sh, -sh.gx, -sh.gz);
+        }
+        for (&j, sh) in row[mid..].iter().zip(&shared[from + mid..from + row.len()]) {
+            add(j, sh, sh.gx, sh.gz);
         }
         walls.add(&own, nl.walls(i), fields, &mut s);
         *rate = finish(scheme, fields, &own, s);

@@ -1,82 +1,100 @@
 //! f64 values as text in frames, in the form of Rust's `{:e}` (`d.ddde±x`, the
 //! shortest digits that read back to the same value), from the digits of the
-//! `ryu` crate, which finds them in a fraction of the time: frames of a few
-//! thousand particles every few hundred steps otherwise cost a second core more
-//! than the steps between them. The text is `{:e}`'s, character for character,
-//! except where the value lies exactly halfway between two shortest digit
-//! strings (e.g. 1658206780088562.25): ryu rounds the tie to even, `{:e}` up.
-//! Both read back to the same value.
+//! `zmij` crate (Schubfach and xjb), which finds them in a fraction of the time:
+//! frames of a few thousand particles every few hundred steps otherwise cost a
+//! second core more than the steps between them. The text is `{:e}`'s,
+//! character for character, except where the value lies exactly halfway between
+//! two shortest digit strings (e.g. 1658206780088562.25): zmij rounds the tie to
+//! even, `{:e}` up. Both read back to the same value.
 
-/// Append `v` to `s` as `format!("{v:e}")` would.
+/// Append `v` to `s` as `format!("{v:e}")` would. The text is assembled as
+/// bytes in a buffer on the stack and appended once (a `char` pushed at a time
+/// cost more than the digits).
 #[inline]
 pub fn push_exp(s: &mut String, v: f64) {
-    if !v.is_finite() || v == 0.0 {
+    if v == 0.0 {
+        s.push_str(if v.is_sign_negative() { "-0e0" } else { "0e0" });
+        return;
+    }
+    if !v.is_finite() {
         use std::fmt::Write;
         let _ = write!(s, "{v:e}");
         return;
     }
-    let mut buf = ryu::Buffer::new();
-    let text = buf.format_finite(v);
-    let (negative, text) = match text.strip_prefix('-') {
-        Some(t) => (true, t),
-        None => (false, text),
+    let mut buf = zmij::Buffer::new();
+    let text = buf.format_finite(v).as_bytes();
+    let (negative, text) = match text.split_first() {
+        Some((b'-', t)) => (true, t),
+        _ => (false, text),
     };
-    let (mantissa, exp) = match text.split_once('e') {
-        Some((m, e)) => (m, parse_exponent(e)),
+    // zmij writes `ddd.ddd` or `d[.ddd]e±x`
+    let (mantissa, exp) = match text.iter().position(|&c| c == b'e') {
+        Some(k) => (&text[..k], parse_exponent(&text[k + 1..])),
         None => (text, 0),
     };
-    // the mantissa's digits and how many stand before its point
-    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
-    let mut before = int.len() as i32;
-    let digits = int.bytes().chain(frac.bytes());
-    let mut d: [u8; 32] = [0; 32];
-    let mut n = 0;
-    for c in digits {
-        if n == 0 && c == b'0' {
-            before -= 1; // a leading zero
-            continue;
-        }
-        d[n] = c;
-        n += 1;
-    }
+    let (int, frac) = match mantissa.iter().position(|&c| c == b'.') {
+        Some(k) => (&mantissa[..k], &mantissa[k + 1..]),
+        None => (mantissa, &[][..]),
+    };
+    // the significant digits (int, then frac) without leading or trailing
+    // zeros, and how many of them stand before the point
+    let mut d = [0u8; 40];
+    let (mut n, before) = if int == b"0" {
+        let lead = frac.iter().take_while(|&&c| c == b'0').count();
+        let digits = &frac[lead..];
+        d[..digits.len()].copy_from_slice(digits);
+        (digits.len(), -(lead as i32))
+    } else {
+        d[..int.len()].copy_from_slice(int);
+        d[int.len()..int.len() + frac.len()].copy_from_slice(frac);
+        (int.len() + frac.len(), int.len() as i32)
+    };
     while n > 1 && d[n - 1] == b'0' {
         n -= 1;
     }
-    if negative {
-        s.push('-');
-    }
-    s.push(d[0] as char);
-    if n > 1 {
-        s.push('.');
-        // ASCII digits
-        s.extend(d[1..n].iter().map(|&c| c as char));
-    }
-    s.push('e');
-    push_int(s, before - 1 + exp);
-}
-
-/// ryu's exponent digits (`-5`, `17`) as an integer.
-fn parse_exponent(e: &str) -> i32 {
-    let (sign, digits) = match e.strip_prefix('-') {
-        Some(d) => (-1, d),
-        None => (1, e),
+    let mut out = [0u8; 48];
+    let mut len = 0;
+    let mut put = |bytes: &[u8]| {
+        out[len..len + bytes.len()].copy_from_slice(bytes);
+        len += bytes.len();
     };
-    sign * digits.bytes().fold(0i32, |acc, c| 10 * acc + (c - b'0') as i32)
+    if negative {
+        put(b"-");
+    }
+    put(&d[..1]);
+    if n > 1 {
+        put(b".");
+        put(&d[1..n]);
+    }
+    put(b"e");
+    push_int(&mut put, before - 1 + exp);
+    // ASCII digits, signs, '.' and 'e' only
+    s.push_str(std::str::from_utf8(&out[..len]).unwrap_or_default());
 }
 
-/// Append a decimal exponent (|e| < 1000) as `{}` would.
-fn push_int(s: &mut String, e: i32) {
+/// The exponent's digits (`-5`, `+17`) as an integer.
+fn parse_exponent(e: &[u8]) -> i32 {
+    let (sign, digits) = match e.split_first() {
+        Some((b'-', d)) => (-1, d),
+        Some((b'+', d)) => (1, d),
+        _ => (1, e),
+    };
+    sign * digits.iter().fold(0i32, |acc, &c| 10 * acc + (c - b'0') as i32)
+}
+
+/// Put a decimal exponent (|e| < 1000) as `{}` would write it.
+fn push_int(put: &mut impl FnMut(&[u8]), e: i32) {
     if e < 0 {
-        s.push('-');
+        put(b"-");
     }
     let u = e.unsigned_abs();
     if u >= 100 {
-        s.push((b'0' + (u / 100) as u8) as char);
+        put(&[b'0' + (u / 100) as u8]);
     }
     if u >= 10 {
-        s.push((b'0' + (u / 10 % 10) as u8) as char);
+        put(&[b'0' + (u / 10 % 10) as u8]);
     }
-    s.push((b'0' + (u % 10) as u8) as char);
+    put(&[b'0' + (u % 10) as u8]);
 }
 
 #[cfg(test)]
