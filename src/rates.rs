@@ -239,7 +239,9 @@ mod tests {
     /// The rates of the still-water tank (two phases, Δx = 0.05 m) with stirred
     /// velocities and disturbed densities, by the symmetric pass and by the pair loop.
     fn both_passes(sets: &[&str]) -> (Vec<Rate>, Vec<Rate>) {
-        let (_, s) = crate::case::coarse_still_water(sets);
+        // the solute's configurations on the paper's bubble (its case has the
+        // concentration), the others on the still-water tank
+        let (_, s) = if sets.iter().any(|s| s.starts_with("concentration.")) { crate::case::coarse_case("rising_bubble.toml", 0.08, sets) } else { crate::case::coarse_still_water(sets) };
         let (mut p, params) = (s.particles, s.params);
         let mut seed = 7u64;
         let mut next = || {
@@ -249,6 +251,7 @@ mod tests {
         for i in 0..p.n_fluid {
             (p.vx[i], p.vz[i]) = (0.3 * next(), 0.3 * next());
             p.rho[i] *= 1.0 + 0.01 * next();
+            p.conc[i] = 1.0 + next();
         }
         let mut integ = Integrator::new(&p, &params);
         integ.eval(&mut p, &params);
@@ -276,9 +279,18 @@ mod tests {
             &["numerics.alpha=0.1", "numerics.background_pressure=100"],
             &["numerics.viscosity=printed", "numerics.continuity=mass"],
             &["numerics.wall_model=adami", "numerics.lattice=square"],
+            // the solute flux (23), consistent form with and without the
+            // normalisation, and as printed
+            &["phases.water.diffusivity=1e-3", "phases.air.diffusivity=1e-2"],
+            &["concentration.form=consistent"],
+            &["concentration.normalise=false"],
+            &["concentration.form=printed", "numerics.alpha=0.1"],
         ] {
             let (a, b) = both_passes(sets);
             assert!(a.iter().any(|r| r.ax != 0.0 && r.drho != 0.0), "{sets:?}: something happens");
+            if sets.iter().any(|s| s.contains("diffusivity") || s.starts_with("concentration.")) {
+                assert!(a.iter().any(|r| r.dconc != 0.0), "{sets:?}: the solute moves");
+            }
             assert_eq!(bits(&a), bits(&b), "{sets:?}");
         }
     }

@@ -16,10 +16,17 @@ pub use setup::{build, Setup};
 /// and its set-up, for unit tests of the passes over it.
 #[cfg(test)]
 pub(crate) fn coarse_still_water(sets: &[&str]) -> (Case, Setup) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/verification/cases/still_water.toml");
-    let mut all = vec!["numerics.dx=0.05".to_string()];
+    coarse_case("still_water.toml", 0.05, sets)
+}
+
+/// The shipped case `file` (in `verification/cases/`) at Δx = `dx` [m] with
+/// `sets`, and its set-up, for unit tests.
+#[cfg(test)]
+pub(crate) fn coarse_case(file: &str, dx: f64, sets: &[&str]) -> (Case, Setup) {
+    let path = format!("{}/verification/cases/{file}", env!("CARGO_MANIFEST_DIR"));
+    let mut all = vec![format!("numerics.dx={dx}")];
     all.extend(sets.iter().map(|s| s.to_string()));
-    let case = parse_case(&std::fs::read_to_string(path).unwrap(), "still_water.toml", &all).unwrap();
-    let setup = build(&case, "still_water.toml").unwrap();
+    let case = parse_case(&std::fs::read_to_string(path).unwrap(), file, &all).unwrap();
+    let setup = build(&case, file).unwrap();
     (case, setup)
 }

@@ -123,22 +123,39 @@ impl SoluteFlux {
     }
 }
 
+impl SoluteFlux {
+    /// F_ij = r_ij·∇_iW_ij/(r_ij² + η²) [1/m²] of the pair: bit for bit F_ji (the
+    /// swap negates both factors of each product).
+    #[inline(always)]
+    pub fn flux_factor(&self, j: &Pair) -> f64 {
+        (j.rx * j.gx + j.rz * j.gz) / (j.r2 + self.eta2)
+    }
+
+    /// Fluid neighbour j's contribution to dC_i/dt [kg/(m³ s)], given the pair's
+    /// [`Self::flux_factor`] and v_ij·∇_iW_ij (both symmetric in i and j).
+    #[inline(always)]
+    pub fn rate(&self, i: &Own, j: usize, f_ij: f64, v_dot_grad: f64, f: &Fields) -> f64 {
+        let p = f.p;
+        let q = ConcentrationPair {
+            c_i: p.conc[i.i],
+            c_j: p.conc[j],
+            d_bar: self.d_bar[i.phase][p.phase[j].fluid_index()],
+            rho_i: i.rho,
+            rho_j: p.rho[j],
+            m_j: p.mass[j],
+            v_j: f.volume[j],
+            f_ij,
+            v_dot_grad,
+            norm_ij: if f.conc_norm.is_empty() { 1.0 } else { 0.5 * (f.conc_norm[i.i] + f.conc_norm[j]) },
+        };
+        pair_rate(self.form, &q)
+    }
+}
+
 impl PairTerm for SoluteFlux {
     #[inline(always)]
     fn add(&self, i: &Own, j: &Pair, f: &Fields, s: &mut Sums) {
-        let q = ConcentrationPair {
-            c_i: f.p.conc[i.i],
-            c_j: f.p.conc[j.j],
-            d_bar: self.d_bar[i.phase][j.phase],
-            rho_i: i.rho,
-            rho_j: j.rho,
-            m_j: j.m,
-            v_j: f.volume[j.j],
-            f_ij: (j.rx * j.gx + j.rz * j.gz) / (j.r2 + self.eta2),
-            v_dot_grad: j.v_dot_grad,
-            norm_ij: if f.conc_norm.is_empty() { 1.0 } else { 0.5 * (f.conc_norm[i.i] + f.conc_norm[j.j]) },
-        };
-        s.dconc += pair_rate(self.form, &q);
+        s.dconc += self.rate(i, j.j, self.flux_factor(j), j.v_dot_grad, f);
     }
 
     fn describe(&self, out: &mut Vec<String>) {
