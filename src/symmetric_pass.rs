@@ -129,14 +129,14 @@ struct Entry<'a, S> {
 }
 
 impl<S: SoluteGather> Entry<'_, S> {
-    /// Fluid neighbour `at.0` of `own`, its pair `sh` at slot `at.1`, with ∇W
+    /// Fluid neighbour j of `own`, its pair `sh` at slot `slot`, with ∇W
     /// (gx, gz) as i sees it.
     #[inline(always)]
-    fn add(&self, own: &Own, at: (usize, usize), sh: &SharedPair, (gx, gz): (f64, f64), s: &mut Sums) {
+    fn add(&self, own: &Own, (j, slot): (usize, usize), sh: &SharedPair, (gx, gz): (f64, f64), s: &mut Sums) {
         let p = self.fields.p;
-        let (m, rho) = (p.mass[at.0], p.rho[at.0]);
+        let (m, rho) = (p.mass[j], p.rho[j]);
         s.drho += crate::physics::continuity::continuity_term(self.core.continuity, m, own.rho, rho, sh.v_dot_grad);
-        self.solute.add(own, at, sh, self.flux, self.fields, s);
+        self.solute.add(own, (j, slot), sh, self.flux, self.fields, s);
         s.ax -= m * sh.bracket * gx;
         s.az -= m * sh.bracket * gz;
         s.visc_speed = s.visc_speed.max(sh.visc_speed);
