@@ -18,7 +18,7 @@ use crate::physics::pair::{Fields, Own, PairCore, PairTerm, Sums, WallTerm};
 use crate::physics::riemann_wall::MirrorWalls;
 use crate::physics::surface_tension::{InterfaceFields, Pairs};
 use crate::scheme::{Core, Scheme, Walls};
-use crate::symmetric_pass::{self, PairBuffer};
+use crate::symmetric_pass::{self, PairBuffer, SharedCore};
 use rayon::prelude::*;
 
 /// Rates of one fluid particle.
@@ -159,23 +159,13 @@ pub fn evaluate_with(pairs: &Pairs, aux: &AuxFields, scheme: &Scheme, buf: &mut 
     let params = &scheme.params;
     let adami = AdamiWalls { params, states: aux.walls };
     let mirror = MirrorWalls { params };
-    if let Some(c) = symmetric_pass::core(scheme).filter(|_| nl.has_mirrors()) {
-        // each pair's symmetric part once (bit-identical to the pair loop below)
-        match &scheme.walls {
-            Walls::Repulsive(w) => symmetric_pass::run(nl, &fields, scheme, c, w, buf, out),
-            Walls::Adami => symmetric_pass::run(nl, &fields, scheme, c, &adami, buf, out),
-            Walls::Mirror => symmetric_pass::run(nl, &fields, scheme, c, &mirror, buf, out),
-        }
-        return;
-    }
     let pass = Pass { nl, fields, scheme };
-    match (&scheme.core, &scheme.walls) {
-        (Core::Paper(c), Walls::Repulsive(w)) => pass.run(c, w, out),
-        (Core::Paper(c), Walls::Adami) => pass.run(c, &adami, out),
-        (Core::Paper(c), Walls::Mirror) => pass.run(c, &mirror, out),
-        (Core::Riemann(c), Walls::Repulsive(w)) => pass.run(c, w, out),
-        (Core::Riemann(c), Walls::Adami) => pass.run(c, &adami, out),
-        (Core::Riemann(c), Walls::Mirror) => pass.run(c, &mirror, out),
+    // each pair's symmetric part once (bit-identical to the pair loop) where the
+    // scheme allows it and the list holds the mirror entries
+    let symmetric = symmetric_pass::applies(scheme) && nl.has_mirrors();
+    match &scheme.core {
+        Core::Paper(c) => pass.with_walls(c, symmetric, &adami, &mirror, buf, out),
+        Core::Riemann(c) => pass.with_walls(c, symmetric, &adami, &mirror, buf, out),
     }
 }
 
@@ -188,6 +178,19 @@ struct Pass<'a> {
 }
 
 impl Pass<'_> {
+    /// The pass of `core` with the scheme's wall model: the symmetric pass or the pair loop.
+    fn with_walls<C: PairCore + SharedCore>(&self, core: &C, symmetric: bool, adami: &AdamiWalls, mirror: &MirrorWalls, buf: &mut PairBuffer, out: &mut [Rate]) {
+        let (nl, fields, scheme) = (self.nl, &self.fields, self.scheme);
+        match (&scheme.walls, symmetric) {
+            (Walls::Repulsive(w), true) => symmetric_pass::run(nl, fields, scheme, core, w, buf, out),
+            (Walls::Adami, true) => symmetric_pass::run(nl, fields, scheme, core, adami, buf, out),
+            (Walls::Mirror, true) => symmetric_pass::run(nl, fields, scheme, core, mirror, buf, out),
+            (Walls::Repulsive(w), false) => self.run(core, w, out),
+            (Walls::Adami, false) => self.run(core, adami, out),
+            (Walls::Mirror, false) => self.run(core, mirror, out),
+        }
+    }
+
     fn run<C: PairCore, W: WallTerm>(&self, core: &C, walls: &W, out: &mut [Rate]) {
         let Self { nl, fields, scheme } = self;
         let phases = &scheme.params.phases;
@@ -262,14 +265,17 @@ mod tests {
         let fields = Fields { p: &p, volume: &integ.volume, sound: &integ.sound, conc_norm: &integ.conc_norm, interface: Some(&integ.interface), density_gradient: &[] };
         let pass = Pass { nl: pairs.nl, fields, scheme: &scheme };
         let mut looped = vec![Rate::default(); p.n_fluid];
-        let adami = AdamiWalls { params: &params, states: &integ.walls };
-        match (&scheme.core, &scheme.walls) {
-            (Core::Paper(c), Walls::Repulsive(w)) => pass.run(c, w, &mut looped),
-            (Core::Paper(c), Walls::Adami) => pass.run(c, &adami, &mut looped),
-            _ => unreachable!("the paper's core"),
+        let (adami, mirror) = (AdamiWalls { params: &params, states: &integ.walls }, MirrorWalls { params: &params });
+        let mut unused = PairBuffer::default();
+        match &scheme.core {
+            Core::Paper(c) => pass.with_walls(c, false, &adami, &mirror, &mut unused, &mut looped),
+            Core::Riemann(c) => pass.with_walls(c, false, &adami, &mirror, &mut unused, &mut looped),
         }
         (symmetric, looped)
     }
+
+    /// The modern scheme's settings (the Riemann pair, no χ, no filter).
+    const RIEMANN: [&str; 3] = ["numerics.scheme=riemann", "numerics.shepard_period=0", "numerics.chi=0"];
 
     #[test]
     fn symmetric_pass_gives_the_pair_loops_rates_bit_for_bit() {
@@ -285,6 +291,14 @@ mod tests {
             &["concentration.form=consistent"],
             &["concentration.normalise=false"],
             &["concentration.form=printed", "numerics.alpha=0.1"],
+            // the Riemann pair: its mirrored walls, the repulsive ones, χ and α,
+            // κ_d, the CSF share and κ_b, P_b, and with the solute flux
+            &RIEMANN,
+            &[RIEMANN[0], RIEMANN[1], "numerics.wall_model=repulsive", "numerics.chi=0.08", "numerics.alpha=0.05"],
+            &[RIEMANN[0], RIEMANN[1], "numerics.wall_model=adami", "numerics.riemann_diffusion=0.5", "numerics.background_pressure=100"],
+            &[RIEMANN[0], RIEMANN[1], "numerics.wall_model=adami", "numerics.sigma=0.072", "numerics.riemann_diffusion_csf=true", "numerics.riemann_diffusion_band=0.25"],
+            &[RIEMANN[0], RIEMANN[1], "numerics.wall_model=adami", "numerics.sigma=0.072", "numerics.csf_colour_normalised=true", "numerics.riemann_wall_jump=normal"],
+            &[RIEMANN[0], RIEMANN[1], "numerics.wall_model=adami", "concentration.form=consistent"],
         ] {
             let (a, b) = both_passes(sets);
             assert!(a.iter().any(|r| r.ax != 0.0 && r.drho != 0.0), "{sets:?}: something happens");

@@ -1,29 +1,32 @@
 //! The fused force pass of `crate::rates` with each fluid pair's symmetric part
 //! evaluated once instead of twice: the kernel gradient factor F, ∇_iW_ij,
-//! v_ij·∇_iW_ij, the bracket B_ij of momentum (6) (the paper's pair core,
-//! `PaperPair::symmetric_bracket`) and the CFL term h|v_ij·r_ij|/(r²+η²) are
-//! computed for the entry (i, j) with i < j and read back, ∇W negated, at (j, i).
-//! Each is bit for bit what the pair loop computes from j's side (the swap negates
-//! r_ij and v_ij exactly and leaves every sum and product unchanged), and each
-//! particle then gathers its sums in its neighbour order with the same
-//! operations, so the rates are bit-identical to the pair loop's on any thread
-//! count. Used for the paper's pair core with no optional pair term but the
-//! solute flux (23), whose F_ij = r_ij·∇_iW_ij/(r²+η²) is shared the same way
-//! and its rate formed in the gather (every other scheme runs the pair loop).
+//! v_ij·∇_iW_ij, the pair core's share ([`SharedCore`]: the bracket B_ij of
+//! momentum (6) for the paper's pair, `PaperPair::symmetric_bracket`; both
+//! sides' density-rate terms and brackets for the Riemann pair,
+//! `RiemannPair::sides`) and the CFL term h|v_ij·r_ij|/(r²+η²) are computed for
+//! the entry (i, j) with i < j and read back, ∇W negated, at (j, i). Each is bit
+//! for bit what the pair loop computes from j's side (the swap negates r_ij and
+//! v_ij exactly and leaves every sum and product unchanged), and each particle
+//! then gathers its sums in its neighbour order with the same operations, so the
+//! rates are bit-identical to the pair loop's on any thread count. Used for
+//! either core with no optional pair term but the solute flux (23), whose
+//! F_ij = r_ij·∇_iW_ij/(r²+η²) is shared the same way and its rate formed in the
+//! gather (δ-SPH, XSPH and the artificial stress run the pair loop).
 
 use crate::neighbours::NeighbourList;
 use crate::physics::concentration::SoluteFlux;
 use crate::physics::pair::{Fields, Own, Pair, Sums, WallTerm};
 use crate::physics::paper_pair::PaperPair;
+use crate::physics::riemann::{RiemannPair, Sides};
 use crate::rates::{finish, Rate};
 use crate::scheme::Scheme;
 use rayon::prelude::*;
 
-/// What one fluid pair (i, j), i < j, shares with (j, i).
+/// What one fluid pair (i, j), i < j, shares with (j, i): the core's share `C`
+/// and the geometry every core and the solute flux read.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct SharedPair {
-    /// B_ij [Pa/(kg/m³)²].
-    bracket: f64,
+pub struct SharedPair<C> {
+    core: C,
     /// ∇_iW_ij [1/m³] (−∇_jW_ji).
     gx: f64,
     gz: f64,
@@ -33,34 +36,85 @@ pub struct SharedPair {
     visc_speed: f64,
 }
 
-/// The pass's pair buffer, one slot per neighbour-list entry (kept between
-/// evaluations so that a step does not allocate).
+/// One core's slots: one per neighbour-list entry.
 #[derive(Debug, Clone, Default)]
-pub struct PairBuffer {
-    shared: Vec<SharedPair>,
+pub struct Slots<C> {
+    shared: Vec<SharedPair<C>>,
     /// The solute flux's F_ij [1/m²] per slot (empty when C is not evolved).
     flux: Vec<f64>,
 }
 
-impl PairBuffer {
-    pub fn heap_bytes(&self) -> usize {
+impl<C> Slots<C> {
+    fn heap_bytes(&self) -> usize {
         crate::memory::vec_bytes(&self.shared) + crate::memory::vec_bytes(&self.flux)
     }
 }
 
-/// The paper's pair core of `scheme` when the scheme can run this pass (no
-/// optional pair term but the solute flux); None otherwise.
-pub fn core(scheme: &Scheme) -> Option<&PaperPair> {
-    let (delta, _, xsph, stress) = &scheme.terms;
-    match &scheme.core {
-        crate::scheme::Core::Paper(c) if delta.is_none() && xsph.is_none() && stress.is_none() => Some(c),
-        _ => None,
+/// The pass's pair buffers (kept between evaluations so that a step does not
+/// allocate; only the scheme's core's is filled).
+#[derive(Debug, Clone, Default)]
+pub struct PairBuffer {
+    paper: Slots<f64>,
+    riemann: Slots<Sides>,
+}
+
+impl PairBuffer {
+    pub fn heap_bytes(&self) -> usize {
+        self.paper.heap_bytes() + self.riemann.heap_bytes()
     }
 }
 
-/// Whether `scheme` can run this pass.
+/// A pair core whose pairs the pass computes once for both sides.
+pub trait SharedCore: Sync {
+    /// What a pair (i, j), i < j, stores for its two sides.
+    type Share: Copy + Default + Send + Sync;
+    /// The share of `pair` seen from `own` (its i).
+    fn share(&self, own: &Own, pair: &Pair, f: &Fields) -> Self::Share;
+    /// The density-rate term [kg/(m³ s)] and the bracket [Pa/(kg/m³)²] of the
+    /// entry (`own`, fluid neighbour `j`); `mirror`: `own` is the pair's j.
+    fn side(&self, own: &Own, j: usize, share: &Self::Share, v_dot_grad: f64, mirror: bool, f: &Fields) -> (f64, f64);
+    /// This core's slots in `buf`.
+    fn slots(buf: &mut PairBuffer) -> &mut Slots<Self::Share>;
+}
+
+/// The paper's pair: the bracket shared, continuity (5) formed per side.
+impl SharedCore for PaperPair {
+    type Share = f64;
+    #[inline(always)]
+    fn share(&self, own: &Own, pair: &Pair, f: &Fields) -> f64 {
+        self.symmetric_bracket(own, pair, f)
+    }
+    #[inline(always)]
+    fn side(&self, own: &Own, j: usize, bracket: &f64, v_dot_grad: f64, _: bool, f: &Fields) -> (f64, f64) {
+        let p = f.p;
+        (crate::physics::continuity::continuity_term(self.continuity, p.mass[j], own.rho, p.rho[j], v_dot_grad), *bracket)
+    }
+    fn slots(buf: &mut PairBuffer) -> &mut Slots<f64> {
+        &mut buf.paper
+    }
+}
+
+/// The Riemann pair: both sides' terms formed at once.
+impl SharedCore for RiemannPair {
+    type Share = Sides;
+    #[inline(always)]
+    fn share(&self, own: &Own, pair: &Pair, f: &Fields) -> Sides {
+        self.sides(own, pair, f)
+    }
+    #[inline(always)]
+    fn side(&self, _: &Own, _: usize, sides: &Sides, _: f64, mirror: bool, _: &Fields) -> (f64, f64) {
+        let k = usize::from(mirror);
+        (sides.drho[k], sides.bracket[k])
+    }
+    fn slots(buf: &mut PairBuffer) -> &mut Slots<Sides> {
+        &mut buf.riemann
+    }
+}
+
+/// Whether `scheme` can run this pass (no optional pair term but the solute flux).
 pub fn applies(scheme: &Scheme) -> bool {
-    core(scheme).is_some()
+    let (delta, _, xsph, stress) = &scheme.terms;
+    delta.is_none() && xsph.is_none() && stress.is_none()
 }
 
 /// Fluid particles whose pairs one task of the pair pass computes (small enough
@@ -68,20 +122,21 @@ pub fn applies(scheme: &Scheme) -> bool {
 const TASK_ROWS: usize = 64;
 
 /// The rates of every fluid particle, as `rates::Pass::run` computes them.
-pub fn run<W: WallTerm>(nl: &NeighbourList, fields: &Fields, scheme: &Scheme, core: &PaperPair, walls: &W, buf: &mut PairBuffer, out: &mut [Rate]) {
+pub fn run<C: SharedCore, W: WallTerm>(nl: &NeighbourList, fields: &Fields, scheme: &Scheme, core: &C, walls: &W, buf: &mut PairBuffer, out: &mut [Rate]) {
     let pass = Pass { nl, fields, scheme, core };
+    let slots = C::slots(buf);
     match scheme.terms.1.as_ref() {
-        None => pass.run(NoSolute, walls, buf, out),
-        Some(solute) => pass.run(solute, walls, buf, out),
+        None => pass.run(NoSolute, walls, slots, out),
+        Some(solute) => pass.run(solute, walls, slots, out),
     }
 }
 
 /// What both halves of the pass read.
-struct Pass<'a> {
+struct Pass<'a, C> {
     nl: &'a NeighbourList,
     fields: &'a Fields<'a>,
     scheme: &'a Scheme,
-    core: &'a PaperPair,
+    core: &'a C,
 }
 
 /// The solute flux's part of the pass: nothing ([`NoSolute`]) or (23), its
@@ -91,8 +146,9 @@ trait SoluteGather: Copy + Sync {
     const ON: bool;
     /// F_ij of the pair (unused when not [`Self::ON`]).
     fn flux_factor(self, pair: &Pair) -> f64;
-    /// Add the pair `sh`, slot `entry.1`, of fluid neighbour `entry.0` to dC_i/dt.
-    fn add(self, own: &Own, entry: (usize, usize), sh: &SharedPair, flux: &[f64], f: &Fields, s: &mut Sums);
+    /// Add the pair at slot `entry.1` (its v_ij·∇_iW_ij `v_dot_grad`), fluid
+    /// neighbour `entry.0`, to dC_i/dt.
+    fn add(self, own: &Own, entry: (usize, usize), v_dot_grad: f64, flux: &[f64], f: &Fields, s: &mut Sums);
 }
 
 #[derive(Clone, Copy)]
@@ -105,7 +161,7 @@ impl SoluteGather for NoSolute {
         0.0
     }
     #[inline(always)]
-    fn add(self, _: &Own, _: (usize, usize), _: &SharedPair, _: &[f64], _: &Fields, _: &mut Sums) {}
+    fn add(self, _: &Own, _: (usize, usize), _: f64, _: &[f64], _: &Fields, _: &mut Sums) {}
 }
 
 impl SoluteGather for &SoluteFlux {
@@ -115,46 +171,47 @@ impl SoluteGather for &SoluteFlux {
         SoluteFlux::flux_factor(self, pair)
     }
     #[inline(always)]
-    fn add(self, own: &Own, (j, at): (usize, usize), sh: &SharedPair, flux: &[f64], f: &Fields, s: &mut Sums) {
-        s.dconc += self.rate(own, j, flux[at], sh.v_dot_grad, f);
+    fn add(self, own: &Own, (j, at): (usize, usize), v_dot_grad: f64, flux: &[f64], f: &Fields, s: &mut Sums) {
+        s.dconc += self.rate(own, j, flux[at], v_dot_grad, f);
     }
 }
 
 /// What the gather adds per entry.
-struct Entry<'a, S> {
+struct Entry<'a, C, S> {
     fields: &'a Fields<'a>,
-    core: &'a PaperPair,
+    core: &'a C,
     flux: &'a [f64],
     solute: S,
 }
 
-impl<S: SoluteGather> Entry<'_, S> {
-    /// Fluid neighbour j of `own`, its pair `sh` at slot `slot`, with ∇W
-    /// (gx, gz) as i sees it.
+impl<C: SharedCore, S: SoluteGather> Entry<'_, C, S> {
+    /// Fluid neighbour j of `own`, its pair `sh` at slot `slot`; `mirror`: the
+    /// pair's j is `own` (∇W negated).
     #[inline(always)]
-    fn add(&self, own: &Own, (j, slot): (usize, usize), sh: &SharedPair, (gx, gz): (f64, f64), s: &mut Sums) {
-        let p = self.fields.p;
-        let (m, rho) = (p.mass[j], p.rho[j]);
-        s.drho += crate::physics::continuity::continuity_term(self.core.continuity, m, own.rho, rho, sh.v_dot_grad);
-        self.solute.add(own, (j, slot), sh, self.flux, self.fields, s);
-        s.ax -= m * sh.bracket * gx;
-        s.az -= m * sh.bracket * gz;
+    fn add(&self, own: &Own, (j, slot): (usize, usize), sh: &SharedPair<C::Share>, mirror: bool, s: &mut Sums) {
+        let (gx, gz) = if mirror { (-sh.gx, -sh.gz) } else { (sh.gx, sh.gz) };
+        let (drho, bracket) = self.core.side(own, j, &sh.core, sh.v_dot_grad, mirror, self.fields);
+        let m = self.fields.p.mass[j];
+        s.drho += drho;
+        self.solute.add(own, (j, slot), sh.v_dot_grad, self.flux, self.fields, s);
+        s.ax -= m * bracket * gx;
+        s.az -= m * bracket * gz;
         s.visc_speed = s.visc_speed.max(sh.visc_speed);
     }
 }
 
-impl Pass<'_> {
-    fn run<W: WallTerm, S: SoluteGather>(&self, solute: S, walls: &W, buf: &mut PairBuffer, out: &mut [Rate]) {
+impl<C: SharedCore> Pass<'_, C> {
+    fn run<W: WallTerm, S: SoluteGather>(&self, solute: S, walls: &W, slots: &mut Slots<C::Share>, out: &mut [Rate]) {
         let len = self.nl.items().len();
-        buf.shared.resize(len, SharedPair::default());
-        buf.flux.resize(if S::ON { len } else { 0 }, 0.0);
-        self.pairs(solute, buf);
-        self.gather(solute, walls, buf, out);
+        slots.shared.resize(len, SharedPair::default());
+        slots.flux.resize(if S::ON { len } else { 0 }, 0.0);
+        self.pairs(solute, slots);
+        self.gather(solute, walls, slots, out);
     }
 
     /// Each pair once, at its entry (i, j) with i < j: the tail of i's fluid row
     /// (ascending); the tasks' rows own disjoint runs of slots.
-    fn pairs<S: SoluteGather>(&self, solute: S, buf: &mut PairBuffer) {
+    fn pairs<S: SoluteGather>(&self, solute: S, buf: &mut Slots<C::Share>) {
         let Self { nl, fields, scheme, core } = *self;
         let (phases, n) = (&scheme.params.phases, fields.p.n_fluid);
         let (h, eta2) = (scheme.params.h, scheme.eta2);
@@ -177,7 +234,7 @@ impl Pass<'_> {
                 for (t, (sh, &j)) in slots[off + from..off + row.len()].iter_mut().zip(&row[from..]).enumerate() {
                     let pair = fields.pair(&own, j as usize, &scheme.grad, scheme.r_max2);
                     *sh = SharedPair {
-                        bracket: core.symmetric_bracket(&own, &pair, fields),
+                        core: core.share(&own, &pair, fields),
                         gx: pair.gx,
                         gz: pair.gz,
                         v_dot_grad: pair.v_dot_grad,
@@ -194,7 +251,7 @@ impl Pass<'_> {
     /// Each particle's sums over its row, in row order: the neighbours below i
     /// (their pair at the mirror entry, ∇W negated), then those above (at the
     /// entry itself); then its walls and body terms.
-    fn gather<W: WallTerm, S: SoluteGather>(&self, solute: S, walls: &W, buf: &PairBuffer, out: &mut [Rate]) {
+    fn gather<W: WallTerm, S: SoluteGather>(&self, solute: S, walls: &W, buf: &Slots<C::Share>, out: &mut [Rate]) {
         let Self { nl, fields, scheme, core } = *self;
         let (phases, mirrors, shared) = (&scheme.params.phases, nl.mirrors(), &buf.shared[..]);
         let entry = Entry { fields, core, flux: &buf.flux, solute };
@@ -204,11 +261,10 @@ impl Pass<'_> {
             let (row, from) = (nl.fluid(i), nl.offset(i));
             let mid = row.partition_point(|&j| (j as usize) < i);
             for (&j, &k) in row[..mid].iter().zip(&mirrors[from..from + mid]) {
-                let sh = &shared[k as usize];
-                entry.add(&own, (j as usize, k as usize), sh, (-sh.gx, -sh.gz), &mut s);
+                entry.add(&own, (j as usize, k as usize), &shared[k as usize], true, &mut s);
             }
             for (k, (&j, sh)) in row[mid..].iter().zip(&shared[from + mid..from + row.len()]).enumerate() {
-                entry.add(&own, (j as usize, from + mid + k), sh, (sh.gx, sh.gz), &mut s);
+                entry.add(&own, (j as usize, from + mid + k), sh, false, &mut s);
             }
             walls.add(&own, nl.walls(i), fields, &mut s);
             *rate = finish(scheme, fields, &own, s);

@@ -58,11 +58,34 @@ impl BracketContext {
 /// wall pair, ends here.
 #[inline(always)]
 pub fn bracket_with(ctx: &BracketContext, pressure: f64, pair: &ViscousPair, c_mean: impl FnOnce() -> f64) -> f64 {
-    let mut bracket = if ctx.viscous { pressure + cleary_viscosity(ctx.viscosity, pair, ctx.h, ctx.eta2) } else { pressure };
-    if ctx.alpha != 0.0 {
-        bracket += artificial_viscosity(ctx.alpha, c_mean(), 0.5 * (pair.rho_i + pair.rho_j), pair, ctx.h, ctx.eta2);
+    ViscousTerms::new(ctx, pair, c_mean).bracket(pressure)
+}
+
+/// A pair's viscous terms [Pa/(kg/m³)²]: the case's viscosity (7) (None for a
+/// free-slip wall's dummy particle) and Monaghan's term (None when α = 0). Both
+/// are symmetric in i and j bit for bit, so one pair's two sides share them.
+#[derive(Debug, Clone, Copy)]
+pub struct ViscousTerms {
+    pub cleary: Option<f64>,
+    pub monaghan: Option<f64>,
+}
+
+impl ViscousTerms {
+    /// The terms of `pair`; `c_mean` as in [`bracket_with`].
+    #[inline(always)]
+    pub fn new(ctx: &BracketContext, pair: &ViscousPair, c_mean: impl FnOnce() -> f64) -> Self {
+        Self {
+            cleary: ctx.viscous.then(|| cleary_viscosity(ctx.viscosity, pair, ctx.h, ctx.eta2)),
+            monaghan: (ctx.alpha != 0.0).then(|| artificial_viscosity(ctx.alpha, c_mean(), 0.5 * (pair.rho_i + pair.rho_j), pair, ctx.h, ctx.eta2)),
+        }
     }
-    bracket
+
+    /// The bracket `pressure + Π_ij` (the viscosity added first, then Monaghan's term).
+    #[inline(always)]
+    pub fn bracket(self, pressure: f64) -> f64 {
+        let bracket = self.cleary.map_or(pressure, |c| pressure + c);
+        self.monaghan.map_or(bracket, |m| bracket + m)
+    }
 }
 
 /// One pair's bracket `(P_i+P_j)/(ρ_iρ_j) + R_ij + Π_ij` [Pa/(kg/m³)²] of the paper's

@@ -44,7 +44,7 @@
 
 use crate::params::{PhaseConstants, SolverParams};
 use crate::physics::interface_pressure::interface_pressure;
-use crate::physics::momentum::{bracket_with, BracketContext};
+use crate::physics::momentum::{BracketContext, ViscousTerms};
 use crate::physics::pair::{Fields, Own, Pair, PairCore, Sums};
 use crate::physics::surface_tension::Csf;
 use crate::physics::viscosity::ViscousPair;
@@ -142,23 +142,53 @@ impl RiemannPair {
     }
 }
 
-impl PairCore for RiemannPair {
-    /// dρ_i/dt += 2ρ_i V_j (u_L − u*)(d·∇_iW_ij); bracket 2(p* + P_b)/(ρ_iρ_j) + R_ij + Π_ij.
+/// One pair's density-rate terms [kg/(m³ s)] and momentum brackets
+/// [Pa/(kg/m³)²] as each side sees it: `[0]` i's (what [`PairCore::bracket`]
+/// adds and returns), `[1]` j's, bit for bit what the same function gives from
+/// j's side (`crate::symmetric_pass` computes a pair once for both).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Sides {
+    pub drho: [f64; 2],
+    pub bracket: [f64; 2],
+}
+
+impl RiemannPair {
+    /// The pair (i, j) from both sides: dρ_i/dt += 2ρ_i V_j (u_L − u*)(d·∇_iW_ij),
+    /// bracket 2(p* + P_b)/(ρ_iρ_j) + R_ij + Π_ij. From j's side d reverses, so
+    /// every velocity along it and the diffused difference negate exactly and the
+    /// states' sums are the same sums in the other order; p* is formed again for j
+    /// (its βZ_LZ_R rounds in the other order) and the viscous terms are shared.
     #[inline(always)]
-    fn bracket(&self, i: &Own, j: &Pair, f: &Fields, s: &mut Sums) -> f64 {
+    pub fn sides(&self, i: &Own, j: &Pair, f: &Fields) -> Sides {
         // along d = −r_ij/r: d·∇_iW = −F r
         let r = j.r2.sqrt();
         let (dx, dz) = (-j.rx / r, -j.rz / r);
         let dp = if j.same { self.diffusion_of(i, j, f) * self.diffused_difference(i, j, f) } else { 0.0 };
         let (ki, kj) = (&self.phases[i.phase], &self.phases[j.phase]);
+        let c_j = f.sound(j.j, j.rho, kj);
         let l = Side { rho: i.rho, c: i.c, u: i.vx * dx + i.vz * dz, p: i.p };
-        let rr = Side { rho: j.rho, c: f.sound(j.j, j.rho, kj), u: f.p.vx[j.j] * dx + f.p.vz[j.j] * dz, p: j.p };
-        let star = interface_state(&l, &rr, dp);
-        s.drho += 2.0 * i.rho * f.volume[j.j] * (l.u - star.u) * (-j.f * r);
-        let pressure = 2.0 * (star.p + self.background_pressure) / (i.rho * j.rho);
-        let pressure = pressure + interface_pressure(self.bracket.chi_coef, pressure, j.same);
-        let pair = ViscousPair { nu_i: ki.nu, nu_j: kj.nu, rho_i: i.rho, rho_j: j.rho, v_dot_r: j.v_dot_r, r2: j.r2 };
-        bracket_with(&self.bracket, pressure, &pair, || 0.5 * (i.c + f.sound(j.j, j.rho, kj)))
+        let rr = Side { rho: j.rho, c: c_j, u: f.p.vx[j.j] * dx + f.p.vz[j.j] * dz, p: j.p };
+        let (l_j, r_j) = (Side { u: -rr.u, ..rr }, Side { u: -l.u, ..l });
+        let (star, star_j) = (interface_state(&l, &rr, dp), interface_state(&l_j, &r_j, -dp));
+        let nfr = -j.f * r;
+        let drho = [2.0 * i.rho * f.volume[j.j] * (l.u - star.u) * nfr, 2.0 * j.rho * f.volume[i.i] * (l_j.u - star_j.u) * nfr];
+        let visc = ViscousPair { nu_i: ki.nu, nu_j: kj.nu, rho_i: i.rho, rho_j: j.rho, v_dot_r: j.v_dot_r, r2: j.r2 };
+        let visc = ViscousTerms::new(&self.bracket, &visc, || 0.5 * (i.c + c_j));
+        let bracket = |p_star: f64, rho_l: f64, rho_r: f64| {
+            let pressure = 2.0 * (p_star + self.background_pressure) / (rho_l * rho_r);
+            visc.bracket(pressure + interface_pressure(self.bracket.chi_coef, pressure, j.same))
+        };
+        Sides { drho, bracket: [bracket(star.p, i.rho, j.rho), bracket(star_j.p, j.rho, i.rho)] }
+    }
+}
+
+impl PairCore for RiemannPair {
+    /// i's side of [`RiemannPair::sides`] (j's is left to the optimiser to drop).
+    #[inline(always)]
+    fn bracket(&self, i: &Own, j: &Pair, f: &Fields, s: &mut Sums) -> f64 {
+        let sides = self.sides(i, j, f);
+        s.drho += sides.drho[0];
+        sides.bracket[0]
     }
 
     fn describe(&self) -> String {
