@@ -8,6 +8,7 @@
 //! (`physics::pair`) and shared by every term. Each particle writes only its own
 //! rates, in neighbour order, so results are bit-identical on any thread count.
 
+use crate::kernel::{GradFactor, SUPPORT};
 use crate::neighbours::NeighbourList;
 use crate::params::{DeltaForm, SchemeKind, SolverParams, WallModel};
 use crate::particles::Particles;
@@ -83,25 +84,34 @@ pub fn needs_sound_speeds(params: &SolverParams) -> bool {
 
 /// The concentration's lattice normalisation N_i per fluid particle
 /// (`physics::concentration::normalisation`) when the consistent form with
-/// normalisation is on; otherwise `out` is left empty (N̄_ij = 1).
+/// normalisation is on; otherwise `out` is left empty (N̄_ij = 1). Each pair's F
+/// is computed here, as `neighbours::PairKernel` computes it (same function of
+/// the same |r_ij|²), rather than read from a pass of its own.
 pub fn concentration_norms(pairs: &Pairs, params: &SolverParams, out: &mut Vec<f64>) {
-    let Pairs { p, nl, kernel, volume } = *pairs;
-    let c = &params.concentration;
+    let Pairs { p, nl, volume, .. } = *pairs;
     out.clear();
-    if !(c.active && c.normalise && c.form == ConcentrationForm::Consistent) {
+    if !needs_concentration_norms(params) {
         return;
     }
     out.resize(p.n_fluid, 1.0);
     let eta2 = params.eta2();
+    let (grad, r_max2) = (GradFactor::new(params.h), (SUPPORT * params.h) * (SUPPORT * params.h));
     out.par_iter_mut().enumerate().for_each(|(i, n)| {
-        let pairs = nl.fluid(i).iter().zip(kernel.f(nl, i)).filter(|(_, &f)| f != 0.0).map(|(&j, &f)| {
+        let pairs = nl.fluid(i).iter().filter_map(|&j| {
             let j = j as usize;
             let (rx, rz) = (p.x[i] - p.x[j], p.z[i] - p.z[j]);
             let r2 = rx * rx + rz * rz;
-            (volume[j], r2, f * r2 / (r2 + eta2))
+            let f = if r2 < r_max2 { grad.at(r2.sqrt()) } else { 0.0 };
+            (f != 0.0).then(|| (volume[j], r2, f * r2 / (r2 + eta2)))
         });
         *n = concentration::normalisation(pairs);
     });
+}
+
+/// Whether the concentration's consistent form with its normalisation is on.
+pub fn needs_concentration_norms(params: &SolverParams) -> bool {
+    let c = &params.concentration;
+    c.active && c.normalise && c.form == ConcentrationForm::Consistent
 }
 
 /// Per-particle fields computed in passes before the force pass: the Adami
@@ -126,11 +136,10 @@ pub fn needs_kernel_values(params: &SolverParams) -> bool {
 }
 
 /// Whether a pass before the force pass reads the pairs' F and W from
-/// `neighbours::PairKernel` (the surface tension's and the concentration
-/// normalisation's; the force pass computes its own).
+/// `neighbours::PairKernel` (the surface tension's and the renormalised density
+/// gradients'; the concentration normalisation and the force pass compute their own).
 pub fn needs_pair_kernel(params: &SolverParams) -> bool {
-    let c = &params.concentration;
-    needs_kernel_values(params) || (c.active && c.normalise && c.form == ConcentrationForm::Consistent) || needs_density_gradient(params)
+    needs_kernel_values(params) || needs_density_gradient(params)
 }
 
 /// Whether δ-SPH's consistent form is on (it reads the renormalised density gradients).
@@ -272,6 +281,30 @@ mod tests {
             Core::Riemann(c) => pass.with_walls(c, false, &adami, &mirror, &mut unused, &mut looped),
         }
         (symmetric, looped)
+    }
+
+    #[test]
+    fn concentration_norms_take_the_pair_kernels_f() {
+        let (_, s) = crate::case::coarse_case("rising_bubble.toml", 0.08, &[]);
+        let (p, params) = (s.particles, s.params);
+        let mut integ = Integrator::new(&p, &params);
+        let mut kernel = crate::neighbours::PairKernel::default();
+        kernel.compute(&p, &integ.nl, params.h, false);
+        let volume: Vec<f64> = (0..p.n_fluid).map(|i| p.mass[i] / p.rho[i]).collect();
+        let pairs = Pairs { p: &p, nl: &integ.nl, kernel: &kernel, volume: &volume };
+        concentration_norms(&pairs, &params, &mut integ.conc_norm);
+        assert_eq!(integ.conc_norm.len(), p.n_fluid, "the paper's bubble normalises");
+        let eta2 = params.eta2();
+        for i in 0..p.n_fluid {
+            let terms = integ.nl.fluid(i).iter().zip(kernel.f(&integ.nl, i)).filter(|(_, &f)| f != 0.0).map(|(&j, &f)| {
+                let j = j as usize;
+                let (rx, rz) = (p.x[i] - p.x[j], p.z[i] - p.z[j]);
+                let r2 = rx * rx + rz * rz;
+                (volume[j], r2, f * r2 / (r2 + eta2))
+            });
+            assert_eq!(integ.conc_norm[i].to_bits(), concentration::normalisation(terms).to_bits(), "particle {i}");
+        }
+        assert!(integ.conc_norm.iter().any(|&n| n != 1.0 && n > concentration::NORM_FLOOR));
     }
 
     /// The modern scheme's settings (the Riemann pair, no χ, no filter).
