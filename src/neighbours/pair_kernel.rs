@@ -1,6 +1,7 @@
 //! Kernel values of every neighbour pair, computed once per rate evaluation and
-//! shared by its passes (colour, normal, curvature, concentration normalisation,
-//! forces): F(|r_ij|) (∇_iW_ij = F r_ij) and, when a pass needs it, W(|r_ij|), one
+//! shared by the passes that read it (the surface tension's colour, normal and
+//! curvature, δ-SPH's density gradients; the concentration normalisation and the
+//! force pass compute their own): F(|r_ij|) (∇_iW_ij = F r_ij) and, when a pass needs it, W(|r_ij|), one
 //! entry per neighbour-list entry. Skin entries (|r_ij| ≥ 2h) and wall entries
 //! hold 0. The values are exactly those each pass computed for itself before
 //! (same functions, same arguments), so results do not change.
