@@ -26,7 +26,6 @@
 use crate::integrator::Integrator;
 use crate::params::SolverParams;
 use crate::particles::Particles;
-use crate::physics::concentration::ConcentrationForm;
 use rayon::prelude::*;
 
 /// Rate evaluations per predictor–corrector step (φ^n and φ^{n+½}).
@@ -97,8 +96,7 @@ impl PairCounts {
         if params.surface_tension.sigma > 0.0 {
             n += 2.0 * self.fluid + self.interface;
         }
-        let c = &params.concentration;
-        if c.active && c.normalise && c.form == ConcentrationForm::Consistent {
+        if crate::rates::needs_concentration_norms(params) {
             n += self.fluid;
         }
         n
