@@ -17,7 +17,7 @@
 //! near in memory. All buffers are sized once; a step does not allocate.
 
 use crate::neighbours::reorder::CellOrder;
-use crate::neighbours::{NeighbourList, NeighbourState, PairKernel};
+use crate::neighbours::{NeighbourList, NeighbourState, PairKernel, SkinTest};
 use crate::params::{IntegratorKind, SolverParams, WallModel};
 use crate::particles::{permute, Particles, ReorderScratch};
 use crate::physics::generalized_wall::GeneralizedWalls;
@@ -26,7 +26,7 @@ use crate::physics::shepard::density_filter;
 use crate::physics::surface_tension::{InterfaceFields, InterfaceOptions, Pairs};
 use crate::scheme::Scheme;
 use crate::symmetric_pass::PairBuffer;
-use crate::rates::{concentration_norms, density_gradients, evaluate_with, needs_kernel_values, needs_pair_kernel, needs_sound_speeds, particle_fields, AuxFields, Rate};
+use crate::rates::{concentration_norms, density_gradients, evaluate_with, needs_kernel_values, needs_pair_kernel, needs_sound_speeds, particle_fields, AuxFields, Rate, RateSink, Store};
 use crate::case::schema::Domain;
 use crate::params::PhaseConstants;
 use crate::state_check::state_passes;
@@ -133,6 +133,109 @@ impl StageReport {
     }
 }
 
+/// The state a fused final stage writes while its force pass still reads the
+/// present one: x, z, v, ρ, C and p [SI] of every particle (the wall particles'
+/// copied in before the swap) and the fluid volumes and sound speeds.
+#[derive(Debug, Clone, Default)]
+struct NextState {
+    x: Vec<f64>,
+    z: Vec<f64>,
+    vx: Vec<f64>,
+    vz: Vec<f64>,
+    rho: Vec<f64>,
+    conc: Vec<f64>,
+    p: Vec<f64>,
+    volume: Vec<f64>,
+    sound: Vec<f64>,
+}
+
+impl NextState {
+    /// Size the buffers for `p` (once: a step does not allocate).
+    fn size(&mut self, p: &Particles) {
+        let (all, n) = (p.x.len(), p.n_fluid);
+        for v in [&mut self.x, &mut self.z, &mut self.vx, &mut self.vz, &mut self.rho, &mut self.conc, &mut self.p] {
+            v.resize(all, 0.0);
+        }
+        self.volume.resize(n, 0.0);
+        self.sound.resize(n, 0.0);
+    }
+
+    /// Make the written state the particles' (and, as `outs` wrote them, the
+    /// volumes and sound speeds the integrator's); the wall particles' values
+    /// carry over.
+    fn swap_into(&mut self, p: &mut Particles, volume: &mut Vec<f64>, sound: &mut Vec<f64>, outs: &StageOutputs) {
+        let n = p.n_fluid;
+        let pairs = [(&mut p.x, &mut self.x), (&mut p.z, &mut self.z), (&mut p.vx, &mut self.vx), (&mut p.vz, &mut self.vz), (&mut p.rho, &mut self.rho), (&mut p.conc, &mut self.conc), (&mut p.p, &mut self.p)];
+        for (now, next) in pairs {
+            next[n..].copy_from_slice(&now[n..]);
+            std::mem::swap(now, next);
+        }
+        if outs.fields {
+            std::mem::swap(volume, &mut self.volume);
+        }
+        if outs.sound {
+            std::mem::swap(sound, &mut self.sound);
+        } else if outs.fields {
+            // the evaluation that follows computes none
+            sound.clear();
+        }
+    }
+
+    fn heap_bytes(&self) -> usize {
+        use crate::memory::vec_bytes;
+        [&self.x, &self.z, &self.vx, &self.vz, &self.rho, &self.conc, &self.p, &self.volume, &self.sound].iter().map(|v| vec_bytes(v)).sum()
+    }
+}
+
+/// The final stage as the force pass's sink (`rates::RateSink`): φ ← φ^n +
+/// s·rate(φ) for r, v, ρ (the positions with the present velocity plus XSPH)
+/// and, with `conc`, C; then the pressures p(ρ) and what `outs` asks — each
+/// particle's as soon as its rates are formed, into [`NextState`].
+struct FinalStage<'a> {
+    /// The state the rates are evaluated at (φ^{n+½}).
+    now: &'a Particles,
+    /// φ^n: x, z, vx, vz, ρ, C.
+    saved: [&'a [f64]; 6],
+    next: &'a mut NextState,
+    /// Where the sound speeds go when `outs.sound` is off (None: into `next`).
+    snd_sink: Option<&'a mut [f64]>,
+    /// The evaluation's sound speeds (read for the Δt limits when `outs.sound` is off).
+    c_eval: &'a [f64],
+    skin: SkinTest<'a>,
+    /// The stage's time step [s].
+    s: f64,
+    conc: bool,
+    params: &'a SolverParams,
+    outs: StageOutputs,
+}
+
+impl RateSink for FinalStage<'_> {
+    type Report = StageReport;
+
+    fn drain<F: Fn(usize) -> Rate + Sync + Send>(self, out: &mut [Rate], rate_of: F) -> StageReport {
+        let Self { now: p, saved: [x0, z0, vx0, vz0, rho0, conc0], next, snd_sink, c_eval, skin, s, conc, params, outs } = self;
+        let n = p.n_fluid;
+        let NextState { x, z, vx, vz, rho, conc: c, p: pr, volume, sound } = next;
+        let snd = snd_sink.unwrap_or(&mut sound[..n]);
+        let state = (&mut x[..n], &mut z[..n], &mut vx[..n], &mut vz[..n], &mut rho[..n]);
+        let fields = (&mut c[..n], &mut pr[..n], &mut volume[..n], &mut snd[..n]);
+        let report = (out, state, fields).into_par_iter().enumerate().map(|(i, (rate, (x, z, vx, vz, rho), (c, pr, v, snd)))| {
+            let r = rate_of(i);
+            *rate = r;
+            *x = x0[i] + s * (p.vx[i] + r.xsph_vx);
+            *z = z0[i] + s * (p.vz[i] + r.xsph_vz);
+            *vx = vx0[i] + s * r.ax;
+            *vz = vz0[i] + s * r.az;
+            *rho = rho0[i] + s * r.drho;
+            *c = if conc { conc0[i] + s * r.dconc } else { p.conc[i] };
+            let k = &params.phases[p.phase[i].fluid_index()];
+            let st = Staged { m: p.mass[i], vals: [*x, *z, *vx, *vz, *rho, *c], moved: skin.moved(i, *x, *z), c_eval: c_eval.get(i).copied() };
+            outs.particle((pr, v, snd), k, st, &r)
+        });
+        report.reduce(|| StageReport::EMPTY, StageReport::join)
+    }
+}
+
 /// Skin of the neighbour list as a fraction of h.
 pub const SKIN_FRACTION: f64 = 0.15;
 /// Neighbour-list rebuilds between two cell-order sorts of the particles. On a
@@ -203,6 +306,8 @@ pub struct Integrator {
     rho0: Vec<f64>,
     conc0: Vec<f64>,
     scratch: Vec<f64>,
+    /// What the fused final stage writes ([`Self::evaluate_and_stage`]).
+    next: NextState,
 }
 
 impl Integrator {
@@ -249,6 +354,7 @@ impl Integrator {
             rho0: vec![0.0; n],
             conc0: vec![0.0; n],
             scratch: vec![0.0; n],
+            next: NextState::default(),
         }
     }
 
@@ -293,6 +399,19 @@ impl Integrator {
     /// test and, when fresh, the per-particle fields) instead of a pass of its
     /// own.
     fn evaluate(&mut self, p: &mut Particles, params: &SolverParams) {
+        self.prepare(p, params);
+        let Self { nl, kernel, volume, walls, interface, conc_norm, sound, density_gradient, scheme, pair_buffer, rates, .. } = self;
+        let pairs = Pairs { p, nl, kernel, volume };
+        let aux = AuxFields { walls, interface: Some(interface), conc_norm, sound, density_gradient };
+        evaluate_with(&pairs, &aux, scheme, pair_buffer, rates, Store);
+        self.rates_valid = true;
+        self.evaluations += 1;
+    }
+
+    /// What an evaluation computes before its force pass: the list update, the
+    /// per-particle fields (unless the last stage left them fresh), the wall
+    /// states and the pair kernel, interface, normalisation and gradient fields.
+    fn prepare(&mut self, p: &mut Particles, params: &SolverParams) {
         if self.scheme.params != *params {
             self.scheme = Scheme::resolve(params);
             self.nl.set_mirrored(crate::symmetric_pass::applies(&self.scheme));
@@ -315,10 +434,38 @@ impl Integrator {
         }
         concentration_norms(&pairs, params, &mut self.conc_norm);
         density_gradients(&pairs, params, &mut self.density_gradient);
-        let aux = AuxFields { walls: &self.walls, interface: Some(&self.interface), conc_norm: &self.conc_norm, sound: &self.sound, density_gradient: &self.density_gradient };
-        evaluate_with(&pairs, &aux, &self.scheme, &mut self.pair_buffer, &mut self.rates);
+    }
+
+    /// An evaluation with the final stage fused into its force pass: each
+    /// particle's φ ← φ^n + s·rate(φ) and what `outs` asks, as [`Self::stage`]
+    /// computes them, as soon as its rates are formed ([`FinalStage`]); one
+    /// parallel region fewer per step, the same values.
+    fn evaluate_and_stage(&mut self, p: &mut Particles, s: f64, conc: bool, params: &SolverParams, outs: StageOutputs) {
+        self.prepare(p, params);
+        self.scratch.resize(p.n_fluid, 0.0);
+        self.next.size(p);
+        let report = {
+            let Self { nl, kernel, volume, walls, interface, conc_norm, sound, density_gradient, scheme, pair_buffer, rates, next, scratch, x0, z0, vx0, vz0, rho0, conc0, .. } = self;
+            let stage = FinalStage {
+                now: p,
+                saved: [&x0[..], &z0[..], &vx0[..], &vz0[..], &rho0[..], &conc0[..]],
+                next,
+                snd_sink: if outs.sound { None } else { Some(&mut scratch[..]) },
+                c_eval: if outs.sound { &[] } else { &sound[..] },
+                skin: nl.skin_test(),
+                s,
+                conc,
+                params,
+                outs,
+            };
+            let pairs = Pairs { p, nl, kernel, volume };
+            let aux = AuxFields { walls, interface: Some(interface), conc_norm, sound, density_gradient };
+            evaluate_with(&pairs, &aux, scheme, pair_buffer, rates, stage)
+        };
         self.rates_valid = true;
         self.evaluations += 1;
+        self.next.swap_into(p, &mut self.volume, &mut self.sound, &outs);
+        self.take_report(report, &outs);
     }
 
     /// Drop what the last stage computed for the next evaluation (the particles
@@ -411,13 +558,12 @@ impl Integrator {
         let conc = params.concentration.active;
         // predictor (saving φ^n on the way, with the fields of its evaluation)
         self.save_and_stage(p, half, conc, params);
-        self.evaluate(p, params);
         // corrector and final: φ^{n+1} = φ^n + Δt·rate(φ^{n+½}), with the pressures,
         // the state check and the next step's first evaluation's fields ("epec")
         // or its Δt limits ("pec", which carries this evaluation to the next step)
         let epec = params.integrator != IntegratorKind::Pec;
         let outs = StageOutputs { fields: epec, sound: epec && needs_sound_speeds(params), limits: !epec, domain: self.domain, h: params.h };
-        self.stage(p, dt, conc, params, outs);
+        self.evaluate_and_stage(p, dt, conc, params, outs);
         self.t += dt;
         self.step += 1;
         ts
@@ -448,39 +594,8 @@ impl Integrator {
         (&mut p.conc[..n], &self.conc0[..], &self.rates[..]).into_par_iter().for_each(|(c, c0, r)| *c = c0 + dt * r.dconc);
     }
 
-    /// φ ← φ^n + s·rate(φ) for r, v, ρ (the positions with the current
-    /// velocity plus XSPH, taken before v is updated) and, with `conc`, C; then
-    /// the pressures p(ρ) and what `outs` asks (the final stage: one pass over
-    /// the particles).
-    fn stage(&mut self, p: &mut Particles, s: f64, conc: bool, params: &SolverParams, outs: StageOutputs) {
-        let n = p.n_fluid;
-        self.size_field_buffers(n, &outs);
-        let Self { x0, z0, vx0, vz0, rho0, conc0, rates, volume, sound, scratch, nl, .. } = self;
-        let skin = nl.skin_test();
-        // the sound speeds are written, or read as the evaluation's
-        let (sink, c_eval): (&mut [f64], &[f64]) = if outs.sound { (&mut sound[..], &[]) } else { (&mut scratch[..], &sound[..]) };
-        let state = (&mut p.x[..n], &mut p.z[..n], &mut p.vx[..n], &mut p.vz[..n], &mut p.rho[..n]);
-        let saved = (&x0[..], &z0[..], &vx0[..], &vz0[..], &rho0[..]);
-        let fields = (&mut p.p[..n], &mut volume[..], sink, &p.mass[..n], &p.phase[..n]);
-        let report = (state, saved, (&mut p.conc[..n], &conc0[..]), fields, &rates[..]).into_par_iter().enumerate().map(|(i, ((x, z, vx, vz, rho), (x0, z0, vx0, vz0, rho0), (c, c0), (pr, v, snd, m, ph), r))| {
-            *x = x0 + s * (*vx + r.xsph_vx);
-            *z = z0 + s * (*vz + r.xsph_vz);
-            *vx = vx0 + s * r.ax;
-            *vz = vz0 + s * r.az;
-            *rho = rho0 + s * r.drho;
-            if conc {
-                *c = c0 + s * r.dconc;
-            }
-            let k = &params.phases[ph.fluid_index()];
-            let st = Staged { m: *m, vals: [*x, *z, *vx, *vz, *rho, *c], moved: skin.moved(i, *x, *z), c_eval: c_eval.get(i).copied() };
-            outs.particle((pr, v, snd), k, st, r)
-        });
-        let report = report.reduce(|| StageReport::EMPTY, StageReport::join);
-        self.take_report(report, &outs);
-    }
-
     /// Save φ^n of r, v, ρ (and, with `conc`, C), then advance them as
-    /// [`Self::stage`] does, with the fields of the evaluation that follows (the
+    /// [`FinalStage`] does, with the fields of the evaluation that follows (the
     /// predictor: v = v^n, so the positions advance with v^n).
     fn save_and_stage(&mut self, p: &mut Particles, s: f64, conc: bool, params: &SolverParams) {
         let n = p.n_fluid;
@@ -567,7 +682,7 @@ impl Integrator {
     pub fn heap_bytes(&self) -> usize {
         use crate::memory::{vec_bytes, HeapBytes};
         let saved = [&self.x0, &self.z0, &self.vx0, &self.vz0, &self.rho0, &self.conc0, &self.scratch, &self.conc_norm, &self.sound, &self.volume];
-        saved.iter().map(|v| vec_bytes(v)).sum::<usize>() + vec_bytes(&self.rates) + self.nl.heap_bytes() + self.walls.heap_bytes() + self.interface.heap_bytes() + self.kernel.heap_bytes() + self.pair_buffer.heap_bytes()
+        saved.iter().map(|v| vec_bytes(v)).sum::<usize>() + vec_bytes(&self.rates) + self.nl.heap_bytes() + self.walls.heap_bytes() + self.interface.heap_bytes() + self.kernel.heap_bytes() + self.pair_buffer.heap_bytes() + self.next.heap_bytes()
     }
 
     /// The fluid particle whose CFL or force limit is the smallest at the last evaluation.

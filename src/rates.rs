@@ -158,24 +158,52 @@ pub fn density_gradients(pairs: &Pairs, params: &SolverParams, out: &mut Vec<[f6
     crate::physics::density_gradient::compute(p, nl, kernel, volume, out);
 }
 
+/// Where the force pass puts each fluid particle's rates as it forms them: into
+/// `out` ([`Store`]), or into `out` and on through a per-particle stage fused
+/// with the pass (the integrator's final stage), whose results it combines.
+pub trait RateSink: Send {
+    /// What the sink found over all particles.
+    type Report;
+    /// Form every fluid particle's rates with `rate_of(i)` (in parallel, each
+    /// once, independently of how the particles are split) into `out[i]`.
+    fn drain<F: Fn(usize) -> Rate + Sync + Send>(self, out: &mut [Rate], rate_of: F) -> Self::Report;
+}
+
+/// The rates into `out`, nothing more.
+#[derive(Debug, Clone, Copy)]
+pub struct Store;
+
+impl RateSink for Store {
+    type Report = ();
+    fn drain<F: Fn(usize) -> Rate + Sync + Send>(self, out: &mut [Rate], rate_of: F) {
+        out.par_iter_mut().enumerate().for_each(|(i, r)| *r = rate_of(i));
+    }
+}
+
 /// Evaluate all rates given the auxiliary fields of this state, with the terms of
-/// `scheme`: one fused gather pass, generic over the pair core and the wall model
-/// so that the choice is made once per evaluation, not per pair.
-pub fn evaluate_with(pairs: &Pairs, aux: &AuxFields, scheme: &Scheme, buf: &mut PairBuffer, out: &mut Vec<Rate>) {
+/// `scheme`, into `out` and on through `sink`: one fused gather pass, generic over
+/// the pair core and the wall model so that the choice is made once per
+/// evaluation, not per pair.
+pub fn evaluate_with<S: RateSink>(pairs: &Pairs, aux: &AuxFields, scheme: &Scheme, buf: &mut PairBuffer, out: &mut Vec<Rate>, sink: S) -> S::Report {
     let Pairs { p, nl, volume, .. } = *pairs;
     let fields = Fields { p, volume, sound: aux.sound, conc_norm: aux.conc_norm, interface: aux.interface, density_gradient: aux.density_gradient };
     out.resize(p.n_fluid, Rate::default());
     let params = &scheme.params;
-    let adami = AdamiWalls { params, states: aux.walls };
-    let mirror = MirrorWalls { params };
-    let pass = Pass { nl, fields, scheme };
+    let walls = WallModels { adami: AdamiWalls { params, states: aux.walls }, mirror: MirrorWalls { params } };
     // each pair's symmetric part once (bit-identical to the pair loop) where the
     // scheme allows it and the list holds the mirror entries
     let symmetric = symmetric_pass::applies(scheme) && nl.has_mirrors();
+    let pass = Pass { nl, fields, scheme, symmetric };
     match &scheme.core {
-        Core::Paper(c) => pass.with_walls(c, symmetric, &adami, &mirror, buf, out),
-        Core::Riemann(c) => pass.with_walls(c, symmetric, &adami, &mirror, buf, out),
+        Core::Paper(c) => pass.with_walls(c, &walls, buf, out, sink),
+        Core::Riemann(c) => pass.with_walls(c, &walls, buf, out, sink),
     }
+}
+
+/// The wall models whose terms need more than the scheme's parameters.
+struct WallModels<'a> {
+    adami: AdamiWalls<'a>,
+    mirror: MirrorWalls<'a>,
 }
 
 /// What the fused pass reads (it computes each pair's F itself, as
@@ -184,26 +212,29 @@ struct Pass<'a> {
     nl: &'a NeighbourList,
     fields: Fields<'a>,
     scheme: &'a Scheme,
+    /// Run the symmetric pass (`crate::symmetric_pass`), else the pair loop.
+    symmetric: bool,
 }
 
 impl Pass<'_> {
     /// The pass of `core` with the scheme's wall model: the symmetric pass or the pair loop.
-    fn with_walls<C: PairCore + SharedCore>(&self, core: &C, symmetric: bool, adami: &AdamiWalls, mirror: &MirrorWalls, buf: &mut PairBuffer, out: &mut [Rate]) {
+    fn with_walls<C: PairCore + SharedCore, S: RateSink>(&self, core: &C, walls: &WallModels, buf: &mut PairBuffer, out: &mut [Rate], sink: S) -> S::Report {
         let (nl, fields, scheme) = (self.nl, &self.fields, self.scheme);
-        match (&scheme.walls, symmetric) {
-            (Walls::Repulsive(w), true) => symmetric_pass::run(nl, fields, scheme, core, w, buf, out),
-            (Walls::Adami, true) => symmetric_pass::run(nl, fields, scheme, core, adami, buf, out),
-            (Walls::Mirror, true) => symmetric_pass::run(nl, fields, scheme, core, mirror, buf, out),
-            (Walls::Repulsive(w), false) => self.run(core, w, out),
-            (Walls::Adami, false) => self.run(core, adami, out),
-            (Walls::Mirror, false) => self.run(core, mirror, out),
+        let shared = symmetric_pass::Pass { nl, fields, scheme, core };
+        match (&scheme.walls, self.symmetric) {
+            (Walls::Repulsive(w), true) => shared.run(w, buf, out, sink),
+            (Walls::Adami, true) => shared.run(&walls.adami, buf, out, sink),
+            (Walls::Mirror, true) => shared.run(&walls.mirror, buf, out, sink),
+            (Walls::Repulsive(w), false) => self.run(core, w, out, sink),
+            (Walls::Adami, false) => self.run(core, &walls.adami, out, sink),
+            (Walls::Mirror, false) => self.run(core, &walls.mirror, out, sink),
         }
     }
 
-    fn run<C: PairCore, W: WallTerm>(&self, core: &C, walls: &W, out: &mut [Rate]) {
-        let Self { nl, fields, scheme } = self;
+    fn run<C: PairCore, W: WallTerm, S: RateSink>(&self, core: &C, walls: &W, out: &mut [Rate], sink: S) -> S::Report {
+        let Self { nl, fields, scheme, .. } = self;
         let phases = &scheme.params.phases;
-        out.par_iter_mut().enumerate().for_each(|(i, rate)| {
+        sink.drain(out, |i| {
             let own = fields.own(i, phases);
             let mut s = Sums::default();
             for &j in nl.fluid(i) {
@@ -216,8 +247,8 @@ impl Pass<'_> {
                 s.visc_speed = s.visc_speed.max(pair.cfl_speed(scheme.params.h, scheme.eta2));
             }
             walls.add(&own, nl.walls(i), fields, &mut s);
-            *rate = finish(scheme, fields, &own, s);
-        });
+            finish(scheme, fields, &own, s)
+        })
     }
 }
 
@@ -272,13 +303,13 @@ mod tests {
         assert!(symmetric_pass::applies(&scheme) && integ.nl.has_mirrors(), "the symmetric pass ran");
         let pairs = Pairs { p: &p, nl: &integ.nl, kernel: &integ.kernel, volume: &integ.volume };
         let fields = Fields { p: &p, volume: &integ.volume, sound: &integ.sound, conc_norm: &integ.conc_norm, interface: Some(&integ.interface), density_gradient: &[] };
-        let pass = Pass { nl: pairs.nl, fields, scheme: &scheme };
+        let pass = Pass { nl: pairs.nl, fields, scheme: &scheme, symmetric: false };
         let mut looped = vec![Rate::default(); p.n_fluid];
-        let (adami, mirror) = (AdamiWalls { params: &params, states: &integ.walls }, MirrorWalls { params: &params });
+        let walls = WallModels { adami: AdamiWalls { params: &params, states: &integ.walls }, mirror: MirrorWalls { params: &params } };
         let mut unused = PairBuffer::default();
         match &scheme.core {
-            Core::Paper(c) => pass.with_walls(c, false, &adami, &mirror, &mut unused, &mut looped),
-            Core::Riemann(c) => pass.with_walls(c, false, &adami, &mirror, &mut unused, &mut looped),
+            Core::Paper(c) => pass.with_walls(c, &walls, &mut unused, &mut looped, Store),
+            Core::Riemann(c) => pass.with_walls(c, &walls, &mut unused, &mut looped, Store),
         }
         (symmetric, looped)
     }

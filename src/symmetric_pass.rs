@@ -18,7 +18,7 @@ use crate::physics::concentration::SoluteFlux;
 use crate::physics::pair::{Fields, Own, Pair, Sums, WallTerm};
 use crate::physics::paper_pair::PaperPair;
 use crate::physics::riemann::{RiemannPair, Sides};
-use crate::rates::{finish, Rate};
+use crate::rates::{finish, Rate, RateSink};
 use crate::scheme::Scheme;
 use rayon::prelude::*;
 
@@ -121,22 +121,24 @@ pub fn applies(scheme: &Scheme) -> bool {
 /// that a case of a few thousand particles splits into dozens of tasks).
 const TASK_ROWS: usize = 64;
 
-/// The rates of every fluid particle, as `rates::Pass::run` computes them.
-pub fn run<C: SharedCore, W: WallTerm>(nl: &NeighbourList, fields: &Fields, scheme: &Scheme, core: &C, walls: &W, buf: &mut PairBuffer, out: &mut [Rate]) {
-    let pass = Pass { nl, fields, scheme, core };
-    let slots = C::slots(buf);
-    match scheme.terms.1.as_ref() {
-        None => pass.run(NoSolute, walls, slots, out),
-        Some(solute) => pass.run(solute, walls, slots, out),
-    }
+/// What both halves of the pass read.
+pub(crate) struct Pass<'a, C> {
+    pub nl: &'a NeighbourList,
+    pub fields: &'a Fields<'a>,
+    pub scheme: &'a Scheme,
+    pub core: &'a C,
 }
 
-/// What both halves of the pass read.
-struct Pass<'a, C> {
-    nl: &'a NeighbourList,
-    fields: &'a Fields<'a>,
-    scheme: &'a Scheme,
-    core: &'a C,
+impl<C: SharedCore> Pass<'_, C> {
+    /// The rates of every fluid particle, as `rates::Pass::run` computes them,
+    /// into `out` and on through `sink`.
+    pub fn run<W: WallTerm, K: RateSink>(&self, walls: &W, buf: &mut PairBuffer, out: &mut [Rate], sink: K) -> K::Report {
+        let slots = C::slots(buf);
+        match self.scheme.terms.1.as_ref() {
+            None => self.with_solute(NoSolute, walls, slots, out, sink),
+            Some(solute) => self.with_solute(solute, walls, slots, out, sink),
+        }
+    }
 }
 
 /// The solute flux's part of the pass: nothing ([`NoSolute`]) or (23), its
@@ -201,12 +203,12 @@ impl<C: SharedCore, S: SoluteGather> Entry<'_, C, S> {
 }
 
 impl<C: SharedCore> Pass<'_, C> {
-    fn run<W: WallTerm, S: SoluteGather>(&self, solute: S, walls: &W, slots: &mut Slots<C::Share>, out: &mut [Rate]) {
+    fn with_solute<W: WallTerm, S: SoluteGather, K: RateSink>(&self, solute: S, walls: &W, slots: &mut Slots<C::Share>, out: &mut [Rate], sink: K) -> K::Report {
         let len = self.nl.items().len();
         slots.shared.resize(len, SharedPair::default());
         slots.flux.resize(if S::ON { len } else { 0 }, 0.0);
         self.pairs(solute, slots);
-        self.gather(solute, walls, slots, out);
+        self.gather(solute, walls, slots, out, sink)
     }
 
     /// Each pair once, at its entry (i, j) with i < j: the tail of i's fluid row
@@ -251,11 +253,11 @@ impl<C: SharedCore> Pass<'_, C> {
     /// Each particle's sums over its row, in row order: the neighbours below i
     /// (their pair at the mirror entry, ∇W negated), then those above (at the
     /// entry itself); then its walls and body terms.
-    fn gather<W: WallTerm, S: SoluteGather>(&self, solute: S, walls: &W, buf: &Slots<C::Share>, out: &mut [Rate]) {
+    fn gather<W: WallTerm, S: SoluteGather, K: RateSink>(&self, solute: S, walls: &W, buf: &Slots<C::Share>, out: &mut [Rate], sink: K) -> K::Report {
         let Self { nl, fields, scheme, core } = *self;
         let (phases, mirrors, shared) = (&scheme.params.phases, nl.mirrors(), &buf.shared[..]);
         let entry = Entry { fields, core, flux: &buf.flux, solute };
-        out.par_iter_mut().enumerate().for_each(|(i, rate)| {
+        sink.drain(out, |i| {
             let own = fields.own(i, phases);
             let mut s = Sums::default();
             let (row, from) = (nl.fluid(i), nl.offset(i));
@@ -267,7 +269,7 @@ impl<C: SharedCore> Pass<'_, C> {
                 entry.add(&own, (j as usize, from + mid + k), sh, false, &mut s);
             }
             walls.add(&own, nl.walls(i), fields, &mut s);
-            *rate = finish(scheme, fields, &own, s);
-        });
+            finish(scheme, fields, &own, s)
+        })
     }
 }
