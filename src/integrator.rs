@@ -17,19 +17,17 @@
 //! near in memory. All buffers are sized once; a step does not allocate.
 
 use crate::neighbours::reorder::CellOrder;
-use crate::neighbours::{NeighbourList, NeighbourState, PairKernel, SkinTest};
+use crate::neighbours::{NeighbourList, NeighbourState, PairKernel};
 use crate::params::{IntegratorKind, SolverParams, WallModel};
 use crate::particles::{permute, Particles, ReorderScratch};
 use crate::physics::generalized_wall::GeneralizedWalls;
-use crate::physics::eos::{sound_speed, tait_pressure};
 use crate::physics::shepard::density_filter;
 use crate::physics::surface_tension::{InterfaceFields, InterfaceOptions, Pairs};
 use crate::scheme::Scheme;
 use crate::symmetric_pass::PairBuffer;
-use crate::rates::{concentration_norms, density_gradients, evaluate_with, needs_kernel_values, needs_pair_kernel, needs_sound_speeds, particle_fields, AuxFields, Rate, RateSink, Store};
+use crate::rates::{concentration_norms, density_gradients, evaluate_with, needs_kernel_values, needs_pair_kernel, needs_sound_speeds, particle_fields, AuxFields, Rate, Store};
+use crate::stage::{FinalStage, NextState, StageOutputs, StageReport, Staged};
 use crate::case::schema::Domain;
-use crate::params::PhaseConstants;
-use crate::state_check::state_passes;
 use crate::timestep::{from_limits, time_step, ParticleLimits, TimeStep};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -60,180 +58,6 @@ pub struct IntegratorState {
 
 fn first_build() -> u64 {
     1
-}
-
-/// What a stage computes on its way besides φ and the pressures, for what
-/// follows it: with `fields` the volumes m_i/ρ_i and, with `sound`, the sound
-/// speeds c_i of the next evaluation (`rates::particle_fields`'s values); with
-/// `limits` the next step's per-particle Δt limits ("pec": from the rates it
-/// stepped with, as `timestep::time_step` computes them); with `domain` the state
-/// check of `state_check`. Each saves a pass over the particles, and the wait
-/// that ends it.
-#[derive(Debug, Clone, Copy)]
-struct StageOutputs {
-    fields: bool,
-    sound: bool,
-    limits: bool,
-    domain: Option<Domain>,
-    /// Kernel length h [m] (of the Δt limits).
-    h: f64,
-}
-
-/// One particle as a stage left it: mass m [kg/m], (x, z, vx, vz, ρ, C), whether
-/// it moved beyond half the skin, and the sound speed of the evaluation whose
-/// rates moved it (None: that evaluation computed none).
-#[derive(Debug, Clone, Copy)]
-struct Staged {
-    m: f64,
-    vals: [f64; 6],
-    moved: bool,
-    c_eval: Option<f64>,
-}
-
-impl StageOutputs {
-    /// One particle's pressure (24) and, as asked, volume and sound speed from
-    /// its new density into (p, V, c), and its report: its state check and,
-    /// with `limits`, its Δt limits from its rates `r` (the sound speed its
-    /// evaluation's, or computed from ρ, as `timestep::time_step` takes it).
-    #[inline(always)]
-    fn particle(&self, out: (&mut f64, &mut f64, &mut f64), k: &PhaseConstants, st: Staged, r: &Rate) -> StageReport {
-        let (p, v, c) = out;
-        let Staged { m, vals, moved, c_eval } = st;
-        let [x, z, vx, vz, rho, conc] = vals;
-        *p = tait_pressure(rho, k);
-        if self.fields {
-            *v = m / rho;
-            if self.sound {
-                *c = sound_speed(rho, k);
-            }
-        }
-        let passed = self.domain.as_ref().is_some_and(|d| state_passes([x, z, vx, vz, rho, *p, conc], d));
-        let limits = if self.limits { ParticleLimits::of(self.h, c_eval.unwrap_or_else(|| sound_speed(rho, k)), r) } else { ParticleLimits::NONE };
-        StageReport { moved, passed, limits }
-    }
-}
-
-/// What a stage found over all particles (combined exactly: independent of how
-/// a parallel reduction groups the particles).
-#[derive(Debug, Clone, Copy)]
-struct StageReport {
-    /// Some particle moved beyond half the skin since the last list build.
-    moved: bool,
-    /// Every particle passed the state check (false when none was made).
-    passed: bool,
-    /// The minima of the per-particle Δt limits (when asked).
-    limits: ParticleLimits,
-}
-
-impl StageReport {
-    const EMPTY: Self = Self { moved: false, passed: true, limits: ParticleLimits::NONE };
-
-    fn join(self, o: Self) -> Self {
-        Self { moved: self.moved | o.moved, passed: self.passed & o.passed, limits: self.limits.min(o.limits) }
-    }
-}
-
-/// The state a fused final stage writes while its force pass still reads the
-/// present one: x, z, v, ρ, C and p [SI] of every particle (the wall particles'
-/// copied in before the swap) and the fluid volumes and sound speeds.
-#[derive(Debug, Clone, Default)]
-struct NextState {
-    x: Vec<f64>,
-    z: Vec<f64>,
-    vx: Vec<f64>,
-    vz: Vec<f64>,
-    rho: Vec<f64>,
-    conc: Vec<f64>,
-    p: Vec<f64>,
-    volume: Vec<f64>,
-    sound: Vec<f64>,
-}
-
-impl NextState {
-    /// Size the buffers for `p` (once: a step does not allocate).
-    fn size(&mut self, p: &Particles) {
-        let (all, n) = (p.x.len(), p.n_fluid);
-        for v in [&mut self.x, &mut self.z, &mut self.vx, &mut self.vz, &mut self.rho, &mut self.conc, &mut self.p] {
-            v.resize(all, 0.0);
-        }
-        self.volume.resize(n, 0.0);
-        self.sound.resize(n, 0.0);
-    }
-
-    /// Make the written state the particles' (and, as `outs` wrote them, the
-    /// volumes and sound speeds the integrator's); the wall particles' values
-    /// carry over.
-    fn swap_into(&mut self, p: &mut Particles, volume: &mut Vec<f64>, sound: &mut Vec<f64>, outs: &StageOutputs) {
-        let n = p.n_fluid;
-        let pairs = [(&mut p.x, &mut self.x), (&mut p.z, &mut self.z), (&mut p.vx, &mut self.vx), (&mut p.vz, &mut self.vz), (&mut p.rho, &mut self.rho), (&mut p.conc, &mut self.conc), (&mut p.p, &mut self.p)];
-        for (now, next) in pairs {
-            next[n..].copy_from_slice(&now[n..]);
-            std::mem::swap(now, next);
-        }
-        if outs.fields {
-            std::mem::swap(volume, &mut self.volume);
-        }
-        if outs.sound {
-            std::mem::swap(sound, &mut self.sound);
-        } else if outs.fields {
-            // the evaluation that follows computes none
-            sound.clear();
-        }
-    }
-
-    fn heap_bytes(&self) -> usize {
-        use crate::memory::vec_bytes;
-        [&self.x, &self.z, &self.vx, &self.vz, &self.rho, &self.conc, &self.p, &self.volume, &self.sound].iter().map(|v| vec_bytes(v)).sum()
-    }
-}
-
-/// The final stage as the force pass's sink (`rates::RateSink`): φ ← φ^n +
-/// s·rate(φ) for r, v, ρ (the positions with the present velocity plus XSPH)
-/// and, with `conc`, C; then the pressures p(ρ) and what `outs` asks — each
-/// particle's as soon as its rates are formed, into [`NextState`].
-struct FinalStage<'a> {
-    /// The state the rates are evaluated at (φ^{n+½}).
-    now: &'a Particles,
-    /// φ^n: x, z, vx, vz, ρ, C.
-    saved: [&'a [f64]; 6],
-    next: &'a mut NextState,
-    /// Where the sound speeds go when `outs.sound` is off (None: into `next`).
-    snd_sink: Option<&'a mut [f64]>,
-    /// The evaluation's sound speeds (read for the Δt limits when `outs.sound` is off).
-    c_eval: &'a [f64],
-    skin: SkinTest<'a>,
-    /// The stage's time step [s].
-    s: f64,
-    conc: bool,
-    params: &'a SolverParams,
-    outs: StageOutputs,
-}
-
-impl RateSink for FinalStage<'_> {
-    type Report = StageReport;
-
-    fn drain<F: Fn(usize) -> Rate + Sync + Send>(self, out: &mut [Rate], rate_of: F) -> StageReport {
-        let Self { now: p, saved: [x0, z0, vx0, vz0, rho0, conc0], next, snd_sink, c_eval, skin, s, conc, params, outs } = self;
-        let n = p.n_fluid;
-        let NextState { x, z, vx, vz, rho, conc: c, p: pr, volume, sound } = next;
-        let snd = snd_sink.unwrap_or(&mut sound[..n]);
-        let state = (&mut x[..n], &mut z[..n], &mut vx[..n], &mut vz[..n], &mut rho[..n]);
-        let fields = (&mut c[..n], &mut pr[..n], &mut volume[..n], &mut snd[..n]);
-        let report = (out, state, fields).into_par_iter().enumerate().map(|(i, (rate, (x, z, vx, vz, rho), (c, pr, v, snd)))| {
-            let r = rate_of(i);
-            *rate = r;
-            *x = x0[i] + s * (p.vx[i] + r.xsph_vx);
-            *z = z0[i] + s * (p.vz[i] + r.xsph_vz);
-            *vx = vx0[i] + s * r.ax;
-            *vz = vz0[i] + s * r.az;
-            *rho = rho0[i] + s * r.drho;
-            *c = if conc { conc0[i] + s * r.dconc } else { p.conc[i] };
-            let k = &params.phases[p.phase[i].fluid_index()];
-            let st = Staged { m: p.mass[i], vals: [*x, *z, *vx, *vz, *rho, *c], moved: skin.moved(i, *x, *z), c_eval: c_eval.get(i).copied() };
-            outs.particle((pr, v, snd), k, st, &r)
-        });
-        report.reduce(|| StageReport::EMPTY, StageReport::join)
-    }
 }
 
 /// Skin of the neighbour list as a fraction of h.
@@ -437,9 +261,9 @@ impl Integrator {
     }
 
     /// An evaluation with the final stage fused into its force pass: each
-    /// particle's φ ← φ^n + s·rate(φ) and what `outs` asks, as [`Self::stage`]
-    /// computes them, as soon as its rates are formed ([`FinalStage`]); one
-    /// parallel region fewer per step, the same values.
+    /// particle's φ ← φ^n + s·rate(φ) and what `outs` asks as soon as its rates
+    /// are formed ([`FinalStage`]; the values of an evaluation followed by a
+    /// stage of its own), one parallel region fewer per step.
     fn evaluate_and_stage(&mut self, p: &mut Particles, s: f64, conc: bool, params: &SolverParams, outs: StageOutputs) {
         self.prepare(p, params);
         self.scratch.resize(p.n_fluid, 0.0);
@@ -744,6 +568,35 @@ mod tests {
                 assert_eq!(bits(&volume), bits(&integ.volume), "{sets:?}: volumes");
                 assert_eq!(bits(&sound), bits(&integ.sound), "{sets:?}: sound speeds");
             }
+        }
+    }
+
+    #[test]
+    fn the_fused_final_stage_is_an_evaluation_then_the_stage() {
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for sets in [&["numerics.integrator=epec"][..], &["numerics.integrator=pec", "numerics.wall_model=adami"], &["numerics.scheme=riemann", "numerics.shepard_period=0", "numerics.chi=0"]] {
+            let (mut p, params, mut integ, domain) = tank(sets, 20);
+            let dt = 1.0e-4;
+            integ.save_and_stage(&mut p, 0.5 * dt, false, &params);
+            // the evaluation on its own, then φ^{n+1} = φ^n + Δt·rate(φ^{n+½}) by hand
+            let (mut q, mut alone) = (p.clone(), integ.clone());
+            alone.evaluate(&mut q, &params);
+            let n = p.n_fluid;
+            let r = &alone.rates;
+            let step = |saved: &[f64], rate: &dyn Fn(&Rate) -> f64| (0..n).map(|i| saved[i] + dt * rate(&r[i])).collect::<Vec<_>>();
+            let x: Vec<f64> = (0..n).map(|i| integ.x0[i] + dt * (q.vx[i] + r[i].xsph_vx)).collect();
+            let rho = step(&integ.rho0, &|r| r.drho);
+            let pressure: Vec<f64> = (0..n).map(|i| crate::physics::eos::tait_pressure(rho[i], &params.phases[q.phase[i].fluid_index()])).collect();
+            let outs = StageOutputs { fields: true, sound: needs_sound_speeds(&params), limits: false, domain: Some(domain), h: params.h };
+            integ.evaluate_and_stage(&mut p, dt, false, &params, outs);
+            assert_eq!(integ.rates, alone.rates, "{sets:?}: rates");
+            assert_eq!(bits(&p.x[..n]), bits(&x), "{sets:?}: x");
+            assert_eq!(bits(&p.vz[..n]), bits(&step(&integ.vz0, &|r| r.az)), "{sets:?}: vz");
+            assert_eq!(bits(&p.rho[..n]), bits(&rho), "{sets:?}: ρ");
+            assert_eq!(bits(&p.p[..n]), bits(&pressure), "{sets:?}: p");
+            // the wall particles carry over
+            assert_eq!(bits(&p.x[n..]), bits(&q.x[n..]), "{sets:?}: walls");
+            assert!(integ.last_step_passed() && integ.fields_fresh, "{sets:?}");
         }
     }
 

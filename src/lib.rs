@@ -34,6 +34,7 @@ pub mod resume;
 pub mod run;
 pub mod scheme;
 pub mod stability;
+pub mod stage;
 pub mod symmetric_pass;
 pub mod state_check;
 pub mod timestep;
