@@ -56,6 +56,13 @@ mod tests {
         }
         let fluid: usize = (0..p.n_fluid).map(|i| nl.fluid(i).len()).sum();
         assert_eq!(2 * mirrored, fluid, "half the fluid entries are mirrors");
+        // mirrors switched on after a build are those of a mirrored build
+        let mut late = NeighbourList::new(range, skin);
+        late.build(p);
+        assert!(!late.has_mirrors());
+        late.set_mirrored(true);
+        assert!(late.has_mirrors());
+        assert_eq!(late.mirrors(), nl.mirrors());
     }
 
     #[test]
