@@ -25,10 +25,10 @@ use crate::physics::shepard::density_filter;
 use crate::physics::surface_tension::{InterfaceFields, InterfaceOptions, Pairs};
 use crate::scheme::Scheme;
 use crate::symmetric_pass::PairBuffer;
-use crate::rates::{concentration_norms, density_gradients, evaluate_with, needs_kernel_values, needs_pair_kernel, needs_sound_speeds, particle_fields, AuxFields, Rate, Store};
+use crate::rates::{concentration_norms, density_gradients, evaluate_with, needs_kernel_values, needs_pair_kernel, needs_sound_speeds, particle_fields, AuxFields, Rate, RateSink, Store};
 use crate::stage::{FinalStage, NextState, StageOutputs, StageReport, Staged};
 use crate::case::schema::Domain;
-use crate::timestep::{from_limits, time_step, ParticleLimits, TimeStep};
+use crate::timestep::{from_limits, time_step, LimitsSink, ParticleLimits, TimeStep};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -223,13 +223,22 @@ impl Integrator {
     /// test and, when fresh, the per-particle fields) instead of a pass of its
     /// own.
     fn evaluate(&mut self, p: &mut Particles, params: &SolverParams) {
+        self.evaluate_into(p, params, |_, _| Store);
+    }
+
+    /// [`Self::evaluate`] with each particle's rates handed on to the sink
+    /// `sink(state, sound speeds)` makes (the evaluation's c_i; empty when it
+    /// computes none) as the force pass forms them.
+    fn evaluate_into<'s, S: RateSink + 's>(&'s mut self, p: &'s mut Particles, params: &'s SolverParams, sink: impl FnOnce(&'s Particles, &'s [f64]) -> S) -> S::Report {
         self.prepare(p, params);
-        let Self { nl, kernel, volume, walls, interface, conc_norm, sound, density_gradient, scheme, pair_buffer, rates, .. } = self;
+        let Self { nl, kernel, volume, walls, interface, conc_norm, sound, density_gradient, scheme, pair_buffer, rates, rates_valid, evaluations, .. } = self;
+        let p = &*p;
         let pairs = Pairs { p, nl, kernel, volume };
         let aux = AuxFields { walls, interface: Some(interface), conc_norm, sound, density_gradient };
-        evaluate_with(&pairs, &aux, scheme, pair_buffer, rates, Store);
-        self.rates_valid = true;
-        self.evaluations += 1;
+        let report = evaluate_with(&pairs, &aux, scheme, pair_buffer, rates, sink(p, sound));
+        *rates_valid = true;
+        *evaluations += 1;
+        report
     }
 
     /// What an evaluation computes before its force pass: the list update, the
@@ -338,15 +347,19 @@ impl Integrator {
     /// sound speeds: rate(φ^n) with "epec" (one evaluation here), the carried
     /// rate(φ^{n−½}) with "pec" (an evaluation only when none is carried).
     fn predictor_rates(&mut self, p: &mut Particles, params: &SolverParams) -> TimeStep {
-        // Δt from the rates; with "pec" from the limits the last stage found for them
-        let limits = if params.integrator != IntegratorKind::Pec || !self.rates_valid {
+        // Δt from the rates: their limits found by the evaluation's force pass, or
+        // with "pec" by the last stage
+        let fixed = params.concentration.fixed_particles;
+        let limits = if params.integrator == IntegratorKind::Pec && self.rates_valid {
+            self.next_limits.take()
+        } else if fixed {
             self.evaluate(p, params);
             None
         } else {
-            self.next_limits.take()
+            Some(self.evaluate_into(p, params, |p, sound| LimitsSink { p, sound, params }))
         };
         match limits {
-            Some(limits) if !params.concentration.fixed_particles => from_limits(limits, params),
+            Some(limits) if !fixed => from_limits(limits, params),
             _ => time_step(p, &self.rates, &self.sound, params),
         }
     }
@@ -597,6 +610,17 @@ mod tests {
             // the wall particles carry over
             assert_eq!(bits(&p.x[n..]), bits(&q.x[n..]), "{sets:?}: walls");
             assert!(integ.last_step_passed() && integ.fields_fresh, "{sets:?}");
+        }
+    }
+
+    #[test]
+    fn the_limits_the_force_pass_finds_are_the_time_steps() {
+        for sets in [&[][..], &["numerics.wall_model=adami"], &["numerics.alpha=0"]] {
+            let (mut p, params, mut integ, _) = tank(sets, 10);
+            integ.forget_stage_fields();
+            let limits = integ.evaluate_into(&mut p, &params, |p, sound| LimitsSink { p, sound, params: &params });
+            assert!(limits.cfl.is_finite() && limits.force.is_finite(), "{sets:?}");
+            assert_eq!(from_limits(limits, &params), time_step(&p, &integ.rates, &integ.sound, &params), "{sets:?}");
         }
     }
 

@@ -11,7 +11,7 @@ use crate::particles::Particles;
 use crate::physics::concentration::diffusion_time_step;
 use crate::physics::eos::sound_speed;
 use crate::physics::surface_tension::capillary_time_step;
-use crate::rates::Rate;
+use crate::rates::{Rate, RateSink};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -132,16 +132,43 @@ pub fn time_step(p: &Particles, rates: &[Rate], sound: &[f64], params: &SolverPa
         let inf = f64::INFINITY;
         return TimeStep { dt: dt_diffusion, dt_cfl: inf, dt_force: inf, dt_visc: inf, dt_capillary: inf, dt_diffusion };
     }
-    let h = params.h;
-    let limits = (0..p.n_fluid)
-        .into_par_iter()
-        .map(|i| {
-            let k = &params.phases[p.phase[i].fluid_index()];
-            let c = if sound.is_empty() { sound_speed(p.rho[i], k) } else { sound[i] };
-            ParticleLimits::of(h, c, &rates[i])
-        })
-        .reduce(|| ParticleLimits::NONE, ParticleLimits::min);
+    let of = LimitsSink { p, sound, params };
+    let limits = (0..p.n_fluid).into_par_iter().map(|i| of.particle(i, &rates[i])).reduce(|| ParticleLimits::NONE, ParticleLimits::min);
     from_limits(limits, params)
+}
+
+/// The per-particle Δt limits of an evaluation's rates as its force pass forms
+/// them (a `rates::RateSink`), reduced to their minima: [`time_step`]'s values
+/// without a pass of its own. `sound`: the evaluation's c_i [m/s] (empty:
+/// computed from ρ_i).
+#[derive(Debug, Clone, Copy)]
+pub struct LimitsSink<'a> {
+    pub p: &'a Particles,
+    pub sound: &'a [f64],
+    pub params: &'a SolverParams,
+}
+
+impl LimitsSink<'_> {
+    #[inline(always)]
+    fn particle(&self, i: usize, r: &Rate) -> ParticleLimits {
+        let Self { p, sound, params } = *self;
+        let c = if sound.is_empty() { sound_speed(p.rho[i], &params.phases[p.phase[i].fluid_index()]) } else { sound[i] };
+        ParticleLimits::of(params.h, c, r)
+    }
+}
+
+impl RateSink for LimitsSink<'_> {
+    type Report = ParticleLimits;
+
+    fn drain<F: Fn(usize) -> Rate + Sync + Send>(self, out: &mut [Rate], rate_of: F) -> ParticleLimits {
+        out.par_iter_mut()
+            .enumerate()
+            .map(|(i, rate)| {
+                *rate = rate_of(i);
+                self.particle(i, rate)
+            })
+            .reduce(|| ParticleLimits::NONE, ParticleLimits::min)
+    }
 }
 
 /// Δt from the per-particle limits' minima (those of [`time_step`]) and the
