@@ -159,8 +159,8 @@ pub fn density_gradients(pairs: &Pairs, params: &SolverParams, out: &mut Vec<[f6
 }
 
 /// Where the force pass puts each fluid particle's rates as it forms them: into
-/// `out` ([`Store`]), or into `out` and on through a per-particle stage fused
-/// with the pass (the integrator's final stage), whose results it combines.
+/// `out` ([`Store`]), or into `out` and on to per-particle work fused with the
+/// pass (`stage::FinalStage`, `timestep::LimitsSink`), whose results it combines.
 pub trait RateSink: Send {
     /// What the sink found over all particles.
     type Report;
