@@ -17,7 +17,7 @@
 //! near in memory. All buffers are sized once; a step does not allocate.
 
 use crate::neighbours::reorder::CellOrder;
-use crate::neighbours::{NeighbourList, NeighbourState, PairKernel};
+use crate::neighbours::{NeighbourList, NeighbourState, PairKernel, SkinTest};
 use crate::params::{IntegratorKind, SolverParams, WallModel};
 use crate::particles::{permute, Particles, ReorderScratch};
 use crate::physics::generalized_wall::GeneralizedWalls;
@@ -58,6 +58,20 @@ pub struct IntegratorState {
 
 fn first_build() -> u64 {
     1
+}
+
+/// What an evaluation leaves for the sink of its force pass
+/// ([`Integrator::evaluate_into`]): the state it is evaluated at, its sound
+/// speeds c_i [m/s] (empty when it computes none), the list's skin test, φ^n
+/// (x, z, vx, vz, ρ, C as the predictor saved it) and the buffers a fused
+/// stage writes.
+struct SinkInputs<'a> {
+    p: &'a Particles,
+    sound: &'a [f64],
+    skin: SkinTest<'a>,
+    saved: [&'a [f64]; 6],
+    next: &'a mut NextState,
+    scratch: &'a mut [f64],
 }
 
 /// Skin of the neighbour list as a fraction of h.
@@ -223,19 +237,20 @@ impl Integrator {
     /// test and, when fresh, the per-particle fields) instead of a pass of its
     /// own.
     fn evaluate(&mut self, p: &mut Particles, params: &SolverParams) {
-        self.evaluate_into(p, params, |_, _| Store);
+        self.evaluate_into(p, params, |_| Store);
     }
 
-    /// [`Self::evaluate`] with each particle's rates handed on to the sink
-    /// `sink(state, sound speeds)` makes (the evaluation's c_i; empty when it
-    /// computes none) as the force pass forms them.
-    fn evaluate_into<'s, S: RateSink + 's>(&'s mut self, p: &'s mut Particles, params: &'s SolverParams, sink: impl FnOnce(&'s Particles, &'s [f64]) -> S) -> S::Report {
+    /// [`Self::evaluate`] with each particle's rates handed on, as the force pass
+    /// forms them, to the sink that `sink` makes from what the evaluation leaves
+    /// for it ([`SinkInputs`]).
+    fn evaluate_into<'s, S: RateSink + 's>(&'s mut self, p: &'s mut Particles, params: &'s SolverParams, sink: impl FnOnce(SinkInputs<'s>) -> S) -> S::Report {
         self.prepare(p, params);
-        let Self { nl, kernel, volume, walls, interface, conc_norm, sound, density_gradient, scheme, pair_buffer, rates, rates_valid, evaluations, .. } = self;
+        let Self { nl, kernel, volume, walls, interface, conc_norm, sound, density_gradient, scheme, pair_buffer, rates, rates_valid, evaluations, next, scratch, x0, z0, vx0, vz0, rho0, conc0, .. } = self;
         let p = &*p;
+        let inputs = SinkInputs { p, sound, skin: nl.skin_test(), saved: [x0, z0, vx0, vz0, rho0, conc0], next, scratch };
         let pairs = Pairs { p, nl, kernel, volume };
         let aux = AuxFields { walls, interface: Some(interface), conc_norm, sound, density_gradient };
-        let report = evaluate_with(&pairs, &aux, scheme, pair_buffer, rates, sink(p, sound));
+        let report = evaluate_with(&pairs, &aux, scheme, pair_buffer, rates, sink(inputs));
         *rates_valid = true;
         *evaluations += 1;
         report
@@ -274,29 +289,20 @@ impl Integrator {
     /// are formed ([`FinalStage`]; the values of an evaluation followed by a
     /// stage of its own), one parallel region fewer per step.
     fn evaluate_and_stage(&mut self, p: &mut Particles, s: f64, conc: bool, params: &SolverParams, outs: StageOutputs) {
-        self.prepare(p, params);
         self.scratch.resize(p.n_fluid, 0.0);
         self.next.size(p);
-        let report = {
-            let Self { nl, kernel, volume, walls, interface, conc_norm, sound, density_gradient, scheme, pair_buffer, rates, next, scratch, x0, z0, vx0, vz0, rho0, conc0, .. } = self;
-            let stage = FinalStage {
-                now: p,
-                saved: [&x0[..], &z0[..], &vx0[..], &vz0[..], &rho0[..], &conc0[..]],
-                next,
-                snd_sink: if outs.sound { None } else { Some(&mut scratch[..]) },
-                c_eval: if outs.sound { &[] } else { &sound[..] },
-                skin: nl.skin_test(),
-                s,
-                conc,
-                params,
-                outs,
-            };
-            let pairs = Pairs { p, nl, kernel, volume };
-            let aux = AuxFields { walls, interface: Some(interface), conc_norm, sound, density_gradient };
-            evaluate_with(&pairs, &aux, scheme, pair_buffer, rates, stage)
-        };
-        self.rates_valid = true;
-        self.evaluations += 1;
+        let report = self.evaluate_into(p, params, |i| FinalStage {
+            now: i.p,
+            saved: i.saved,
+            next: i.next,
+            snd_sink: if outs.sound { None } else { Some(i.scratch) },
+            c_eval: if outs.sound { &[] } else { i.sound },
+            skin: i.skin,
+            s,
+            conc,
+            params,
+            outs,
+        });
         self.next.swap_into(p, &mut self.volume, &mut self.sound, &outs);
         self.take_report(report, &outs);
     }
@@ -356,7 +362,7 @@ impl Integrator {
             self.evaluate(p, params);
             None
         } else {
-            Some(self.evaluate_into(p, params, |p, sound| LimitsSink { p, sound, params }))
+            Some(self.evaluate_into(p, params, |i| LimitsSink { p: i.p, sound: i.sound, params }))
         };
         match limits {
             Some(limits) if !fixed => from_limits(limits, params),
@@ -618,7 +624,7 @@ mod tests {
         for sets in [&[][..], &["numerics.wall_model=adami"], &["numerics.alpha=0"]] {
             let (mut p, params, mut integ, _) = tank(sets, 10);
             integ.forget_stage_fields();
-            let limits = integ.evaluate_into(&mut p, &params, |p, sound| LimitsSink { p, sound, params: &params });
+            let limits = integ.evaluate_into(&mut p, &params, |i| LimitsSink { p: i.p, sound: i.sound, params: &params });
             assert!(limits.cfl.is_finite() && limits.force.is_finite(), "{sets:?}");
             assert_eq!(from_limits(limits, &params), time_step(&p, &integ.rates, &integ.sound, &params), "{sets:?}");
         }
