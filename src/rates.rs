@@ -97,16 +97,38 @@ pub fn concentration_norms(pairs: &Pairs, params: &SolverParams, out: &mut Vec<f
     let eta2 = params.eta2();
     let (grad, r_max2) = (GradFactor::new(params.h), (SUPPORT * params.h) * (SUPPORT * params.h));
     out.par_iter_mut().enumerate().for_each(|(i, n)| {
-        let pairs = nl.fluid(i).iter().filter_map(|&j| {
-            let j = j as usize;
-            let (rx, rz) = (p.x[i] - p.x[j], p.z[i] - p.z[j]);
-            let r2 = rx * rx + rz * rz;
-            let f = if r2 < r_max2 { grad.at(r2.sqrt()) } else { 0.0 };
-            (f != 0.0).then(|| (volume[j], r2, f * r2 / (r2 + eta2)))
-        });
-        *n = concentration::normalisation(pairs);
+        let (xi, zi) = (p.x[i], p.z[i]);
+        let mut sum = -0.0;
+        for block in nl.fluid(i).chunks(NORM_BLOCK) {
+            // the block's neighbours (padded with particle i itself: r = 0, unused)
+            let (mut x, mut z, mut v) = ([xi; NORM_BLOCK], [zi; NORM_BLOCK], [0.0; NORM_BLOCK]);
+            for (k, &j) in block.iter().enumerate() {
+                let j = j as usize;
+                (x[k], z[k], v[k]) = (p.x[j], p.z[j], volume[j]);
+            }
+            // every entry's term without a branch: beyond the support F = −0.0 and the
+            // term is −0.0, which leaves any sum as it is (the skipped pair of a filter)
+            let mut term = [0.0; NORM_BLOCK];
+            for k in 0..NORM_BLOCK {
+                let (rx, rz) = (xi - x[k], zi - z[k]);
+                let r2 = rx * rx + rz * rz;
+                let f = grad.at(r2.sqrt());
+                let f = if r2 < r_max2 { f } else { -0.0 };
+                term[k] = v[k] * r2 * (f * r2 / (r2 + eta2));
+            }
+            // added in list order
+            for &t in &term[..block.len()] {
+                sum += t;
+            }
+        }
+        *n = concentration::normalised(sum);
     });
 }
+
+/// Neighbours per block of [`concentration_norms`]: each block's terms are
+/// formed in one branch-free loop over fixed-size arrays (so the compiler may
+/// take two square roots and divisions at a time), then added in list order.
+const NORM_BLOCK: usize = 4;
 
 /// Whether the concentration's consistent form with its normalisation is on.
 pub fn needs_concentration_norms(params: &SolverParams) -> bool {

@@ -42,8 +42,13 @@ pub const NORM_FLOOR: f64 = 0.5;
 /// N_i = −½ Σ_j V_j r_ij² F_ij over fluid neighbours, floored at [`NORM_FLOOR`]
 /// (1 for an exact Laplacian). `pairs` yields (V_j [m²], r_ij² [m²], F_ij [1/m²]).
 pub fn normalisation(pairs: impl Iterator<Item = (f64, f64, f64)>) -> f64 {
-    let s: f64 = pairs.map(|(v_j, r2, f)| v_j * r2 * f).sum();
-    (-0.5 * s).max(NORM_FLOOR)
+    normalised(pairs.map(|(v_j, r2, f)| v_j * r2 * f).sum())
+}
+
+/// N_i from the sum Σ_j V_j r_ij² F_ij [-] (the floor of [`normalisation`]).
+#[inline(always)]
+pub fn normalised(sum: f64) -> f64 {
+    (-0.5 * sum).max(NORM_FLOOR)
 }
 
 /// Harmonic mean 2D_iD_j/(D_i + D_j) [m²/s]; 0 when both are 0.
