@@ -114,7 +114,7 @@ pub fn concentration_norms(pairs: &Pairs, params: &SolverParams, out: &mut Vec<f
                 let r2 = rx * rx + rz * rz;
                 let f = grad.at(r2.sqrt());
                 let f = if r2 < r_max2 { f } else { -0.0 };
-                term[k] = v[k] * r2 * (f * r2 / (r2 + eta2));
+                term[k] = concentration::norm_term(v[k], r2, f * r2 / (r2 + eta2));
             }
             // added in list order
             for &t in &term[..block.len()] {

@@ -42,7 +42,14 @@ pub const NORM_FLOOR: f64 = 0.5;
 /// N_i = −½ Σ_j V_j r_ij² F_ij over fluid neighbours, floored at [`NORM_FLOOR`]
 /// (1 for an exact Laplacian). `pairs` yields (V_j [m²], r_ij² [m²], F_ij [1/m²]).
 pub fn normalisation(pairs: impl Iterator<Item = (f64, f64, f64)>) -> f64 {
-    normalised(pairs.map(|(v_j, r2, f)| v_j * r2 * f).sum())
+    normalised(pairs.map(|(v_j, r2, f)| norm_term(v_j, r2, f)).sum())
+}
+
+/// One neighbour's term V_j r_ij² F_ij of [`normalisation`]'s sum
+/// (V_j [m²], r_ij² [m²], F_ij [1/m²]).
+#[inline(always)]
+pub fn norm_term(v_j: f64, r2: f64, f: f64) -> f64 {
+    v_j * r2 * f
 }
 
 /// N_i from the sum Σ_j V_j r_ij² F_ij [-] (the floor of [`normalisation`]).
