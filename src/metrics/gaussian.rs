@@ -57,6 +57,38 @@ pub fn solute_and_moment(p: &Particles, centre: (f64, f64)) -> (f64, f64) {
     (s, m / s)
 }
 
+/// The solute's total and moments over the fluid particles: Σ C V [kg/m], the
+/// centroid (x̄, z̄) = Σ C V (x, z)/Σ C V [m] and the spreads σ_x, σ_z [m] (the
+/// C V-weighted standard deviations about it). A Gaussian diffusing as in (31)
+/// with its centre carried rigidly keeps σ_x = σ_z = √(2D(t + t_0)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SoluteMoments {
+    pub total: f64,
+    pub x: f64,
+    pub z: f64,
+    pub spread_x: f64,
+    pub spread_z: f64,
+}
+
+/// [`SoluteMoments`] of the fluid particles (two passes: centroid, then spreads).
+pub fn solute_moments(p: &Particles) -> SoluteMoments {
+    let (mut s, mut sx, mut sz) = (0.0, 0.0, 0.0);
+    for i in 0..p.n_fluid {
+        let cv = p.conc[i] * volume(p, i);
+        s += cv;
+        sx += cv * p.x[i];
+        sz += cv * p.z[i];
+    }
+    let (x, z) = (sx / s, sz / s);
+    let (mut vx, mut vz) = (0.0, 0.0);
+    for i in 0..p.n_fluid {
+        let cv = p.conc[i] * volume(p, i);
+        vx += cv * (p.x[i] - x).powi(2);
+        vz += cv * (p.z[i] - z).powi(2);
+    }
+    SoluteMoments { total: s, x, z, spread_x: (vx / s).sqrt(), spread_z: (vz / s).sqrt() }
+}
+
 /// Relative L2 error sqrt(Σ V (C − C_ref)² / Σ V C_ref²) [-] and the largest
 /// |C − C_ref| [kg/m³] over the given particles.
 pub fn errors(pairs: impl Iterator<Item = (f64, f64, f64)>) -> (f64, f64) {
@@ -77,6 +109,33 @@ pub fn extrema(p: &Particles) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::particles::Phase;
+
+    /// A lattice of spacing dx sampling the Gaussian g at t = 0, unit density.
+    fn sampled(g: &DiffusingGaussian, dx: f64, half: usize) -> Particles {
+        let mut p = Particles::default();
+        for a in 0..2 * half {
+            for b in 0..2 * half {
+                let (x, z) = (g.cx + (a as f64 - half as f64 + 0.5) * dx, g.cz + (b as f64 - half as f64 + 0.5) * dx);
+                p.push_fluid(x, z, 1.0, dx * dx, Phase::Water);
+                let i = p.n_fluid - 1;
+                p.conc[i] = g.exact_2d(0.0, x, z);
+            }
+        }
+        p
+    }
+
+    #[test]
+    fn moments_recover_the_sampled_gaussians_centre_and_width() {
+        // width² 4 D t_0 = 4e-3 m², so σ = √(2 D t_0) = 0.0447 m, on a lattice of 0.005 m out to 6σ
+        let g = DiffusingGaussian { amplitude: 1.0, t0: 1.0, d: 1e-3, cx: 1.2, cz: 0.7, rise: 0.0 };
+        let m = solute_moments(&sampled(&g, 0.005, 54));
+        let sigma = (2.0 * g.d * g.t0).sqrt();
+        assert!((m.x - g.cx).abs() < 1e-12 && (m.z - g.cz).abs() < 1e-12, "{m:?}");
+        // the midpoint rule on a smooth, decayed integrand: relative error far below 1e-6
+        assert!((m.spread_x / sigma - 1.0).abs() < 1e-6 && (m.spread_z / sigma - 1.0).abs() < 1e-6, "{m:?} against {sigma}");
+        assert!((m.total / (std::f64::consts::PI * 4.0 * g.d * g.t0) - 1.0).abs() < 1e-6, "{m:?}");
+    }
     #[test]
     fn forms_agree_at_t0_and_decay_as_stated() {
         let g = DiffusingGaussian { amplitude: 1.0, t0: 1.0, d: 1e-3, cx: 0.0, cz: 0.0, rise: 0.0 };
