@@ -109,32 +109,25 @@ pub fn extrema(p: &Particles) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::particles::Phase;
-
-    /// A lattice of spacing dx sampling the Gaussian g at t = 0, unit density.
-    fn sampled(g: &DiffusingGaussian, dx: f64, half: usize) -> Particles {
-        let mut p = Particles::default();
-        for a in 0..2 * half {
-            for b in 0..2 * half {
-                let (x, z) = (g.cx + (a as f64 - half as f64 + 0.5) * dx, g.cz + (b as f64 - half as f64 + 0.5) * dx);
-                p.push_fluid(x, z, 1.0, dx * dx, Phase::Water);
-                let i = p.n_fluid - 1;
-                p.conc[i] = g.exact_2d(0.0, x, z);
-            }
-        }
-        p
-    }
+    use crate::metrics::colour::test_lattice;
 
     #[test]
     fn moments_recover_the_sampled_gaussians_centre_and_width() {
         // width² 4 D t_0 = 4e-3 m², so σ = √(2 D t_0) = 0.0447 m, on a lattice of 0.005 m out to 6σ
-        let g = DiffusingGaussian { amplitude: 1.0, t0: 1.0, d: 1e-3, cx: 1.2, cz: 0.7, rise: 0.0 };
-        let m = solute_moments(&sampled(&g, 0.005, 54));
+        // centred on the lattice's middle (108 cells of 0.005 m a side)
+        let (dx, n) = (0.005, 108);
+        let g = DiffusingGaussian { amplitude: 1.0, t0: 1.0, d: 1e-3, cx: 0.27, cz: 0.27, rise: 0.0 };
+        let mut p = test_lattice(dx, n, |_, _| false);
+        for i in 0..p.n_fluid {
+            p.conc[i] = g.exact_2d(0.0, p.x[i], p.z[i]);
+        }
+        let m = solute_moments(&p);
         let sigma = (2.0 * g.d * g.t0).sqrt();
         assert!((m.x - g.cx).abs() < 1e-12 && (m.z - g.cz).abs() < 1e-12, "{m:?}");
         // the midpoint rule on a smooth, decayed integrand: relative error far below 1e-6
         assert!((m.spread_x / sigma - 1.0).abs() < 1e-6 && (m.spread_z / sigma - 1.0).abs() < 1e-6, "{m:?} against {sigma}");
-        assert!((m.total / (std::f64::consts::PI * 4.0 * g.d * g.t0) - 1.0).abs() < 1e-6, "{m:?}");
+        // the lattice's particles have unit volume, so Σ C V dx² is the integral
+        assert!((m.total * dx * dx / (std::f64::consts::PI * 4.0 * g.d * g.t0) - 1.0).abs() < 1e-6, "{m:?}");
     }
     #[test]
     fn forms_agree_at_t0_and_decay_as_stated() {

@@ -147,14 +147,13 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
             }
             s.times.push(tk);
         }
-        last = Some((tk, p, nose));
+        last = Some((tk, p, nose, m));
     }
-    let (te, p, nose) = last.ok_or_else(|| SphError::input(&file, "frames", "the run wrote no frame"))?;
+    let (te, p, nose, m_end) = last.ok_or_else(|| SphError::input(&file, "frames", "the run wrote no frame"))?;
     let line = centreline(&p, x0, dx);
     let sample = |f: &dyn Fn(usize) -> f64| errors(line.iter().map(|&i| (1.0, p.conc[i], f(i))));
     let (l2_31, max_31) = sample(&|i| g.paper_31(te, p.x[i], p.z[i]));
     let (l2_ex, max_ex) = sample(&|i| g.exact_2d(te, p.x[i], p.z[i]));
-    let m_end = *moments.last().ok_or_else(|| SphError::input(&file, "frames", "the run wrote no frame"))?;
     let g_here = DiffusingGaussian { cx: m_end.x, cz: m_end.z, rise: 0.0, ..g };
     let (l2_31_rc, _) = sample(&|i| g_here.paper_31(te, p.x[i], p.z[i]));
     let (l2_ex_rc, _) = sample(&|i| g_here.exact_2d(te, p.x[i], p.z[i]));
@@ -189,7 +188,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         ("rise_ratio_nose", rise / v32_nose),
         ("solute_change", change.iter().fold(0.0f64, |a, c| a.max(c.abs()))),
         ("solute_z_end", m_end.z),
-        ("solute_lead_end", m_end.z - cz.last().copied().unwrap_or(f64::NAN)),
+        ("solute_lead_end", m_end.z - cz[n - 1]),
         ("solute_spread_x_end", m_end.spread_x),
         ("solute_spread_z_end", m_end.spread_z),
         ("spread_ref_end", (2.0 * d * (te + g.t0)).sqrt()),
