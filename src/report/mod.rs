@@ -6,5 +6,6 @@
 pub mod format;
 pub mod meta;
 pub mod plot;
+pub mod raster;
 pub mod scatter;
 pub mod table;

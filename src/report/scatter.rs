@@ -1,8 +1,11 @@
 //! Particle scatter pictures as SVG (plotters' SVG backend, no fonts needed,
 //! byte-identical for identical input): one panel per time in a grid, the same
 //! x–z window and equal axis scales in every panel, each particle a small dot
-//! coloured by its phase or by a continuous field on a fixed colour ramp.
+//! coloured by its phase or by a continuous field on a fixed colour ramp. A panel
+//! of more than `RASTER_ABOVE` particles has its dots painted into one embedded
+//! PNG (`report::raster`) at `RASTER_SCALE` pixels per SVG pixel instead.
 
+use super::raster::Raster;
 use plotters::prelude::*;
 
 /// Panel width [px]; its height follows the data's aspect ratio.
@@ -26,6 +29,15 @@ const LEGEND_BAND: u32 = 26;
 const PAD: f64 = 0.02;
 /// Tallest panel relative to its width (very tall windows are clipped to this).
 const MAX_ASPECT: f64 = 2.5;
+/// Particles in a panel above which its dots become one raster (one SVG circle
+/// is ~80 bytes: 5 000 dots are ~0.4 MB).
+pub const RASTER_ABOVE: usize = 5_000;
+/// Raster pixels per SVG pixel, each way (sharp on a 2× display and at 200 % zoom).
+pub const RASTER_SCALE: u32 = 2;
+/// Raster pixels added to a dot's radius: the raster has no antialiasing, so a
+/// pixel a circle would shade about half is painted (without it, the slivers
+/// between dots at ~1.6 px spacing show as a white moiré).
+const RASTER_COVER: f64 = 0.5;
 
 /// How values become colours.
 #[derive(Debug, Clone, PartialEq)]
@@ -116,6 +128,7 @@ pub fn render_scatter(s: &Scatter) -> Result<String, String> {
     let rows = n.div_ceil(cols);
     let size = (PANEL_WIDTH * cols as u32, TITLE_BAND + LEGEND_BAND + panel_h * rows as u32);
     let mut svg = String::new();
+    let mut images = Vec::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
@@ -145,18 +158,52 @@ pub fn render_scatter(s: &Scatter) -> Result<String, String> {
                 .label_style(("sans-serif", LABEL_FONT))
                 .draw()
                 .map_err(err)?;
-            ch.draw_series(
-                panel
-                    .points
-                    .iter()
-                    .filter(|q| q[0].is_finite() && q[1].is_finite())
-                    .map(|q| Circle::new((q[0] as f64, q[1] as f64), dot, colour_of(&s.colouring, q[2]).filled())),
-            )
-            .map_err(err)?;
+            let finite = panel.points.iter().filter(|q| q[0].is_finite() && q[1].is_finite());
+            if panel.points.len() > RASTER_ABOVE {
+                let area = ch.plotting_area();
+                images.push(raster_image(area.get_base_pixel(), area.dim_in_pixel(), (xr, zr), dot, finite.map(|q| (q, colour_of(&s.colouring, q[2]))))?);
+            } else {
+                ch.draw_series(finite.map(|q| Circle::new((q[0] as f64, q[1] as f64), dot, colour_of(&s.colouring, q[2]).filled())))
+                    .map_err(err)?;
+            }
         }
         root.present().map_err(err)?;
     }
+    if !images.is_empty() {
+        let end = svg.rfind("</svg>").ok_or("the SVG backend wrote no closing tag")?;
+        svg.insert_str(end, &images.concat());
+    }
     Ok(svg)
+}
+
+/// One panel's dots as an SVG `<image>` over its plotting area: `base` and `dim`
+/// are the area's top-left corner and size [px], `window` its x and z ranges [m];
+/// the dots are placed as plotters maps a point (the range onto pixels 0 … dim − 1,
+/// z upwards) with the circles' radius `dot` [px].
+fn raster_image<'a>(
+    base: (i32, i32),
+    dim: (u32, u32),
+    window: ((f64, f64), (f64, f64)),
+    dot: u32,
+    dots: impl Iterator<Item = (&'a [f32; 3], RGBColor)>,
+) -> Result<String, String> {
+    let ((x0, x1), (z0, z1)) = window;
+    let k = RASTER_SCALE as f64;
+    let (w, h) = (dim.0.saturating_sub(1).max(1) as f64, dim.1.saturating_sub(1).max(1) as f64);
+    let mut r = Raster::new(dim.0 * RASTER_SCALE, dim.1 * RASTER_SCALE);
+    for (q, c) in dots {
+        let px = (q[0] as f64 - x0) / (x1 - x0) * w;
+        let pz = h - (q[1] as f64 - z0) / (z1 - z0) * h;
+        r.disc(k * px, k * pz, k * dot as f64 + RASTER_COVER, (c.0, c.1, c.2));
+    }
+    Ok(format!(
+        "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\" href=\"{}\"/>\n",
+        base.0,
+        base.1,
+        dim.0,
+        dim.1,
+        r.data_uri()?
+    ))
 }
 
 fn draw_legend(area: &DrawingArea<SVGBackend, plotters::coord::Shift>, c: &Colouring) -> Result<(), String> {
@@ -216,6 +263,21 @@ mod tests {
             assert_eq!(a, render_scatter(&picture(c)).unwrap());
         }
         assert!(render_scatter(&picture(phase_colouring())).unwrap().contains("water"));
+    }
+    #[test]
+    fn a_dense_panel_is_one_raster_and_a_sparse_one_circles() {
+        let n = RASTER_ABOVE + 1;
+        let lattice: Vec<[f32; 3]> = (0..n).map(|k| [(k % 100) as f32 * 0.01, (k / 100) as f32 * 0.01, (k % 2) as f32]).collect();
+        let mut p = picture(phase_colouring());
+        p.panels = vec![Panel { caption: "dense".into(), points: lattice.clone() }, Panel { caption: "sparse".into(), points: lattice[..3].to_vec() }];
+        let a = render_scatter(&p).unwrap();
+        assert_eq!(a.matches("<image ").count(), 1);
+        assert!(a.contains("href=\"data:image/png;base64,"));
+        assert_eq!(a.matches("<circle").count(), 3);
+        assert!(a.trim_end().ends_with("</svg>"));
+        assert_eq!(a, render_scatter(&p).unwrap());
+        // the raster is far smaller than a circle per dot
+        assert!(a.len() < 80 * n / 4, "{} bytes", a.len());
     }
     #[test]
     fn ramp_ends_and_window() {

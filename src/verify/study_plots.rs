@@ -112,16 +112,14 @@ fn time_factor(c: &Ctx, spec: &PlotSpec) -> f64 {
 fn vs_time(c: &Ctx, spec: &PlotSpec, metric: &str) -> Result<Vec<(String, String)>> {
     let unit = unit_of(c.study, metric);
     let k = time_factor(c, spec);
-    let mut series: Vec<Series> = c
-        .runs
+    // a result without the column (e.g. measured before the series existed) is named in the caption, not the legend
+    let (with, without): (Vec<_>, Vec<_>) = c.runs.iter().partition(|r| r.measured.series.columns.contains_key(metric));
+    let mut series: Vec<Series> = with
         .iter()
-        .map(|r| {
-            let ys = r.measured.series.columns.get(metric).cloned().unwrap_or_default();
-            Series {
-                label: format!("this code, {}", r.run),
-                points: r.measured.series.t.iter().map(|t| t * k).zip(ys).collect(),
-                style: Style::LinePoints,
-            }
+        .map(|r| Series {
+            label: format!("this code, {}", r.run),
+            points: r.measured.series.t.iter().map(|t| t * k).zip(r.measured.series.columns[metric].iter().copied()).collect(),
+            style: Style::LinePoints,
         })
         .collect();
     let no_scales = std::collections::BTreeMap::new();
@@ -143,10 +141,17 @@ fn vs_time(c: &Ctx, spec: &PlotSpec, metric: &str) -> Result<Vec<(String, String
         log_y: false,
         series,
     };
-    Ok(vec![(
-        format!("{metric} [{unit}] vs time, every run, with its reference curve if the study names one"),
-        save(c, &format!("{metric}_vs_time.svg"), &chart)?,
-    )])
+    let mut caption = format!("{metric} [{unit}] vs time, every run, with its reference curve if the study names one");
+    if !without.is_empty() {
+        let names: Vec<&str> = without.iter().map(|r| r.run.as_str()).collect();
+        caption.push_str(&format!(
+            "; {} of {} runs have no {metric} series in their result and are not drawn: {}",
+            without.len(),
+            c.runs.len(),
+            names.join(", ")
+        ));
+    }
+    Ok(vec![(caption, save(c, &format!("{metric}_vs_time.svg"), &chart)?)])
 }
 
 fn vs_axis(c: &Ctx, metric: &str, axis: &str, log: bool) -> Result<Vec<(String, String)>> {
