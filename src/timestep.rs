@@ -80,6 +80,10 @@ pub struct DtLimitCounts {
 }
 
 impl DtLimitCounts {
+    /// No step counted (a run.json written before the counts existed reads so).
+    pub fn is_empty(&self) -> bool {
+        *self == Self::default()
+    }
     /// Count one step whose limits were `ts` and whose Δt was capped at `dt_cap` [s].
     pub fn count(&mut self, ts: &TimeStep, dt_cap: f64) {
         if dt_cap < ts.dt {

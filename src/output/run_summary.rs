@@ -46,8 +46,10 @@ pub struct RunSummary {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub relax: Option<crate::relax::RelaxSummary>,
     /// Steps per limit that set Δt: CFL, force, viscous, capillary, diffusion, or
-    /// an output time (absent, zero, in a run.json written before it existed).
-    #[serde(default)]
+    /// an output time (absent, zero, in a run.json written before it existed;
+    /// not written when zero, so that such a run's result measured again stays
+    /// without it).
+    #[serde(default, skip_serializing_if = "crate::timestep::DtLimitCounts::is_empty")]
     pub dt_limited_by: crate::timestep::DtLimitCounts,
 }
 
@@ -61,5 +63,49 @@ impl RunSummary {
         let path = dir.join("run.json");
         let text = std::fs::read_to_string(&path).map_err(|e| SphError::io(&path, e))?;
         serde_json::from_str(&text).map_err(|e| SphError::input(path.display().to_string(), "(json)", e.to_string()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::timestep::DtLimitCounts;
+
+    fn summary(dt_limited_by: DtLimitCounts) -> RunSummary {
+        RunSummary {
+            case: "c".into(),
+            params: serde_json::Value::Null,
+            solver: crate::physics::generalized_wall::tests::params(),
+            particles: BTreeMap::new(),
+            steps: 3,
+            t_end: 0.1,
+            dt_min: 0.01,
+            dt_max: 0.05,
+            wall_s: 1.0,
+            threads: 1,
+            particle_steps_per_s: 1.0,
+            mass_start: BTreeMap::new(),
+            mass_end: BTreeMap::new(),
+            status: "ok".into(),
+            frames: 2,
+            neighbour_builds: 1,
+            neighbours_mean: 20.0,
+            max_speed_end: 0.0,
+            relax: None,
+            dt_limited_by,
+        }
+    }
+
+    #[test]
+    fn step_limits_are_written_only_when_counted() {
+        let counted = summary(DtLimitCounts { cfl: 2, output: 1, ..Default::default() });
+        let v = serde_json::to_value(&counted).unwrap();
+        assert_eq!(v["dt_limited_by"]["cfl"], 2);
+        assert_eq!(serde_json::from_value::<RunSummary>(v).unwrap(), counted);
+        // a run.json written before the counts existed has none; measured again it stays so
+        let old = summary(DtLimitCounts::default());
+        let v = serde_json::to_value(&old).unwrap();
+        assert!(v.get("dt_limited_by").is_none(), "{v}");
+        assert_eq!(serde_json::from_value::<RunSummary>(v).unwrap(), old);
     }
 }

@@ -16,8 +16,9 @@ pub struct Raster {
 }
 
 impl Raster {
-    /// A fully transparent raster of `width` × `height` pixels.
+    /// A fully transparent raster of `width` × `height` pixels (each at least 1).
     pub fn new(width: u32, height: u32) -> Self {
+        let (width, height) = (width.max(1), height.max(1));
         Self { width, height, rgba: vec![0; width as usize * height as usize * 4] }
     }
 
@@ -50,13 +51,11 @@ impl Raster {
     pub fn png(&self) -> Result<Vec<u8>, String> {
         let mut bytes = Vec::new();
         {
-            let mut enc = png::Encoder::new(&mut bytes, self.width.max(1), self.height.max(1));
+            let mut enc = png::Encoder::new(&mut bytes, self.width, self.height);
             enc.set_color(png::ColorType::Rgba);
             enc.set_depth(png::BitDepth::Eight);
             let mut w = enc.write_header().map_err(|e| format!("PNG header: {e}"))?;
-            let empty = [0u8; 4];
-            let data = if self.rgba.is_empty() { &empty[..] } else { &self.rgba[..] };
-            w.write_image_data(data).map_err(|e| format!("PNG data: {e}"))?;
+            w.write_image_data(&self.rgba).map_err(|e| format!("PNG data: {e}"))?;
             w.finish().map_err(|e| format!("PNG end: {e}"))?;
         }
         Ok(bytes)
@@ -107,5 +106,14 @@ mod tests {
         assert_eq!(bytes, a.png().unwrap());
         let uri = a.data_uri().unwrap();
         assert!(uri.starts_with("data:image/png;base64,iVBORw0KGgo"), "{}", &uri[..40]);
+    }
+
+    #[test]
+    fn an_empty_size_is_one_pixel() {
+        for (w, h) in [(0, 0), (0, 3), (4, 0)] {
+            let r = Raster::new(w, h);
+            let (dw, dh, _) = decode(&r.png().unwrap());
+            assert_eq!((dw, dh), (w.max(1), h.max(1)));
+        }
     }
 }

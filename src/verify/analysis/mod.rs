@@ -12,6 +12,7 @@ pub mod hydrostatic;
 pub mod laplace;
 pub mod measured;
 pub mod rising_bubble;
+pub mod tank_flow;
 
 pub use measured::{Measured, ProfileData, ProfilePoint, RefCurve, Series};
 
@@ -80,6 +81,9 @@ pub enum AnalysisKind {
     /// The rising-bubble benchmark of Hysing et al. (2009): centroid, rise
     /// velocity, circularity.
     BubbleBenchmark,
+    /// A tank that should stay at rest, as the control of a flow in it: the
+    /// water's speeds, the background flow in a bubble's path, the lid gap.
+    TankFlow,
 }
 
 impl AnalysisKind {
@@ -92,6 +96,7 @@ impl AnalysisKind {
             AnalysisKind::Diffusion => diffusion::METRICS,
             AnalysisKind::RisingBubble => rising_bubble::METRICS,
             AnalysisKind::BubbleBenchmark => bubble_benchmark::METRICS,
+            AnalysisKind::TankFlow => tank_flow::METRICS,
         }
     }
     /// Time series (one value per frame).
@@ -103,6 +108,7 @@ impl AnalysisKind {
             AnalysisKind::Diffusion => diffusion::SERIES,
             AnalysisKind::RisingBubble => rising_bubble::SERIES,
             AnalysisKind::BubbleBenchmark => bubble_benchmark::SERIES,
+            AnalysisKind::TankFlow => tank_flow::SERIES,
         }
     }
     /// Scales a bound's `times` may name.
@@ -114,6 +120,7 @@ impl AnalysisKind {
             AnalysisKind::Diffusion => diffusion::SCALES,
             AnalysisKind::RisingBubble => rising_bubble::SCALES,
             AnalysisKind::BubbleBenchmark => bubble_benchmark::SCALES,
+            AnalysisKind::TankFlow => tank_flow::SCALES,
         }
     }
     /// Text for the report: what is measured and how (definitions, exclusions).
@@ -125,6 +132,7 @@ impl AnalysisKind {
             AnalysisKind::Diffusion => diffusion::METHOD,
             AnalysisKind::RisingBubble => rising_bubble::METHOD,
             AnalysisKind::BubbleBenchmark => bubble_benchmark::METHOD,
+            AnalysisKind::TankFlow => tank_flow::METHOD,
         }
     }
     /// Measure one run in `dir` (frames and run.json), made from `case`.
@@ -136,6 +144,7 @@ impl AnalysisKind {
             AnalysisKind::Diffusion => diffusion::analyse(dir, case, summary),
             AnalysisKind::RisingBubble => rising_bubble::analyse(dir, case, summary),
             AnalysisKind::BubbleBenchmark => bubble_benchmark::analyse(dir, case, summary),
+            AnalysisKind::TankFlow => tank_flow::analyse(dir, case, summary),
         }
     }
     /// Unit of a scalar metric, series or scale by name.
