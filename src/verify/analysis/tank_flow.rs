@@ -109,7 +109,7 @@ pub fn rms_speed_water(p: &Particles) -> f64 {
 }
 
 /// Highest water particle per lid-gap window [m] (NaN where a window has none).
-fn column_tops(p: &Particles, e: &TankExtent, dx: f64, n: usize) -> Vec<f64> {
+fn window_tops(p: &Particles, e: &TankExtent, dx: f64, n: usize) -> Vec<f64> {
     let mut tops = vec![f64::NAN; n];
     for i in water(p) {
         let (a, b) = e.windows_of(p.x[i], dx, n);
@@ -120,7 +120,7 @@ fn column_tops(p: &Particles, e: &TankExtent, dx: f64, n: usize) -> Vec<f64> {
     tops
 }
 
-/// Largest drop [m] of `now`'s column tops below `start`'s (columns empty in
+/// Largest drop [m] of `now`'s window tops below `start`'s (windows empty in
 /// either are skipped; NaN when none is in both).
 fn largest_drop(start: &[f64], now: &[f64]) -> f64 {
     start.iter().zip(now).map(|(a, b)| a - b).filter(|d| !d.is_nan()).fold(f64::NAN, f64::max)
@@ -128,7 +128,7 @@ fn largest_drop(start: &[f64], now: &[f64]) -> f64 {
 
 /// One frame's values, in SERIES order.
 fn frame_values(p: &Particles, e: &TankExtent, dx: f64, tops0: &[f64]) -> [f64; 5] {
-    let tops = column_tops(p, e, dx, tops0.len());
+    let tops = window_tops(p, e, dx, tops0.len());
     [
         max_speed_of(p, Phase::Water),
         rms_speed_water(p),
@@ -142,6 +142,9 @@ fn frame_values(p: &Particles, e: &TankExtent, dx: f64, tops0: &[f64]) -> [f64; 
 pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured> {
     let file = dir.join("run.json").display().to_string();
     let dx = summary.solver.dx;
+    if !(dx.is_finite() && dx > 0.0) {
+        return Err(SphError::input(&file, "solver.dx", format!("the particle spacing is {dx} m (expected a positive spacing)")));
+    }
     let mut t = Vec::with_capacity(summary.frames);
     let mut cols: [Vec<f64>; 5] = Default::default();
     let mut start: Option<(TankExtent, Vec<f64>)> = None;
@@ -150,7 +153,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
         let (tk, p) = frame?;
         if start.is_none() {
             let e = TankExtent::of(&p).ok_or_else(|| SphError::input(&file, "fluid", "the tank-flow analysis needs water"))?;
-            start = Some((e, column_tops(&p, &e, dx, e.windows(dx))));
+            start = Some((e, window_tops(&p, &e, dx, e.windows(dx))));
         }
         let (e, tops0) = start.as_ref().expect("set above");
         for (c, v) in cols.iter_mut().zip(frame_values(&p, e, dx, tops0)) {
@@ -226,10 +229,10 @@ mod tests {
         for &i in &wall {
             p.vz[i] = -0.6;
         }
-        let tops0 = column_tops(&p, &e, 1.0, 6);
+        let tops0 = window_tops(&p, &e, 1.0, 6);
         assert_eq!(tops0, vec![5.5; 6]);
         // the top particle of the left column (x = 0.5) sinks by 0.25; the right
-        // column's moves beyond the last column, and still counts in it
+        // column's moves beyond the last window, and still counts in it
         p.z[30] -= 0.25;
         p.x[35] += 0.4;
         let v = frame_values(&p, &e, 1.0, &tops0);
@@ -238,7 +241,7 @@ mod tests {
         assert!((v[2] - 0.3).abs() < 1e-12);
         assert!((v[3] + 0.6).abs() < 1e-12);
         assert!((v[4] - 0.25).abs() < 1e-12);
-        assert_eq!(column_tops(&p, &e, 1.0, 6)[5], 5.5);
+        assert_eq!(window_tops(&p, &e, 1.0, 6)[5], 5.5);
     }
 
     #[test]
@@ -259,11 +262,11 @@ mod tests {
         let p0 = lattice(0.0);
         let e = TankExtent::of(&p0).unwrap();
         let n = e.windows(1.0);
-        let tops0 = column_tops(&p0, &e, 1.0, n);
+        let tops0 = window_tops(&p0, &e, 1.0, n);
         assert!(tops0.iter().all(|t| !t.is_nan()), "every window sees water: {tops0:?}");
         // a window at a wall keeps the top row's end particle within 0.2 Δx of sideways motion
         for shift in [-0.2, -0.1, 0.1, 0.2] {
-            let gap = largest_drop(&tops0, &column_tops(&lattice(shift), &e, 1.0, n));
+            let gap = largest_drop(&tops0, &window_tops(&lattice(shift), &e, 1.0, n));
             assert!(gap.abs() < 1e-12, "shift {shift}: gap {gap}");
         }
     }
