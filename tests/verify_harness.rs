@@ -81,6 +81,7 @@ fn options(root: &Path, out: &str) -> Options {
     Options {
         profile: Profile::Quick,
         only: vec![],
+        runs: vec![],
         out: root.join(out),
         jobs: 1,
         threads: Some(1),
@@ -240,6 +241,30 @@ fn a_profile_takes_over_another_reports_identical_runs_and_plans_its_cost() {
     let mut none = options(&root, "empty");
     none.finished_only = true;
     assert!(run(&none).unwrap_err().to_string().contains("no run of the `quick` profile"));
+}
+
+#[test]
+fn runs_names_the_runs_to_run_and_report() {
+    let root = study_dir("verify_harness_runs", "");
+    let mut o = options(&root, "out");
+    o.runs = vec!["dx_0.1__cfl_low".into(), "tiny/dx_0.125__cfl_default".into()];
+    let done = run(&o).unwrap();
+    assert_eq!((done.ran, done.reused), (2, 0), "only the two runs named ran");
+    assert!(!root.join("out/tiny/runs/quick/dx_0.1__cfl_default").exists(), "an unnamed run is not even planned");
+    let results = std::fs::read_to_string(root.join("out/tiny/results.csv")).unwrap();
+    assert!(results.contains("dx_0.1__cfl_low") && results.contains("dx_0.125__cfl_default"), "{results}");
+    assert!(!results.contains("dx_0.1__cfl_default") && !results.contains("dx_0.125__cfl_low"), "{results}");
+    let index = std::fs::read_to_string(root.join("out/index.html")).unwrap();
+    assert!(index.contains("Only the runs asked for (`--runs`): 2 of the 4 runs of the `quick` profile"), "{index}");
+    // the two named again are reused, with --finished-only too
+    o.finished_only = true;
+    assert_eq!(run(&o).map(|d| (d.ran, d.reused)).unwrap(), (0, 2));
+    // a name that is no run of the profile is refused before anything runs, naming it
+    o.runs = vec!["tiny/dx_0.3".into()];
+    let err = run(&o).unwrap_err().to_string();
+    assert!(err.contains("--runs: no run `tiny/dx_0.3` in the `quick` profile") && err.contains("tiny/dx_0.1__cfl_default"), "{err}");
+    o.runs = vec!["other/dx_0.1__cfl_low".into()];
+    assert!(run(&o).unwrap_err().to_string().contains("no run `other/dx_0.1__cfl_low`"));
 }
 
 #[test]

@@ -23,6 +23,7 @@ fn quick_profile_tables() {
     let opts = Options {
         profile: Profile::Quick,
         only: vec![],
+        runs: vec![],
         out: out.clone(),
         jobs: 2,
         threads: Some(2),

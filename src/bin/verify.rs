@@ -4,7 +4,7 @@
 //! ```text
 //! verify [--profile quick|standard|paper] [--only STUDY,...] [--out DIR] [--jobs N]
 //!        [--shard I/N] [--threads N] [--rerun] [--drop-frames] [--reuse-from DIR]
-//!        [--finished-only] [--quiet]
+//!        [--runs [STUDY/]RUN,...] [--finished-only] [--quiet]
 //! verify merge DIR... --out DIR
 //! verify plan [--profile P] [--only STUDY,...] [--out DIR] [--reuse-from DIR]
 //! verify quotes [DOC...] [--out DIR]
@@ -97,6 +97,10 @@ struct RunArgs {
     /// Run only these studies (comma-separated names).
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
+    /// Run (or reuse) only these runs of the studies selected and report them alone
+    /// (comma-separated, `RUN` or `STUDY/RUN`, as `verify plan` names them).
+    #[arg(long, value_delimiter = ',', value_name = "[STUDY/]RUN")]
+    runs: Vec<String>,
     /// Runs in parallel (each gets threads/jobs threads).
     #[arg(long, default_value_t = 1)]
     jobs: usize,
@@ -140,6 +144,7 @@ fn options(c: &Common, command: String) -> Options {
     Options {
         profile: Profile::Standard,
         only: vec![],
+        runs: vec![],
         out: c.out.clone(),
         jobs: 1,
         threads: None,
@@ -225,6 +230,7 @@ fn main_inner(cli: Cli) -> Result<bool, SphError> {
             let opts = Options {
                 profile: a.profile,
                 only: a.only,
+                runs: a.runs,
                 jobs: a.jobs,
                 threads: a.threads,
                 shard,

@@ -25,6 +25,9 @@ pub struct Options {
     pub profile: Profile,
     /// Study names to run (empty: all).
     pub only: Vec<String>,
+    /// Run names (`RUN` or `STUDY/RUN`) to run or report, of the studies selected
+    /// (empty: all their runs).
+    pub runs: Vec<String>,
     pub out: PathBuf,
     pub jobs: usize,
     /// Total threads (None: all cores).
@@ -103,7 +106,12 @@ fn prepare(opts: &Options) -> Result<(Vec<Study>, RefData, Vec<RunPlan>)> {
 /// Run the studies (or this shard's runs) and, unless sharded, write the report.
 pub fn run(opts: &Options) -> Result<Outcome> {
     let (studies, refs, plans) = prepare(opts)?;
-    let (studies, plans, partial) = if opts.finished_only { finished_subset(studies, plans, opts)? } else { (studies, plans, None) };
+    let (studies, plans, asked) = if opts.runs.is_empty() { (studies, plans, None) } else { runs_subset(studies, plans, opts)? };
+    let (studies, plans, finished) = if opts.finished_only { finished_subset(studies, plans, opts)? } else { (studies, plans, None) };
+    let partial = match (asked, finished) {
+        (Some(a), Some(f)) => Some(format!("{a} {f}")),
+        (a, f) => a.or(f),
+    };
     let threads = threads(opts)?;
     let mine: Vec<&RunPlan> = plans.iter().enumerate().filter(|(k, _)| in_shard(*k, opts.shard)).map(|(_, p)| p).collect();
     for p in &mine {
@@ -163,18 +171,56 @@ pub fn plan(opts: &Options) -> Result<String> {
     Ok(page)
 }
 
+/// The studies with at least one run that `keep` accepts and those runs only,
+/// re-planned so that the indices match.
+fn subset(studies: Vec<Study>, plans: &[RunPlan], opts: &Options, keep: impl Fn(&RunPlan, &Study) -> bool) -> Result<(Vec<Study>, Vec<RunPlan>)> {
+    let kept_runs: Vec<(String, String)> = plans.iter().filter(|p| keep(p, &studies[p.study])).map(|p| (studies[p.study].name().to_string(), p.name.clone())).collect();
+    let kept: Vec<Study> = studies.into_iter().filter(|s| kept_runs.iter().any(|(n, _)| n == s.name())).collect();
+    let plans: Vec<RunPlan> = plan_all(&kept, opts.profile, &opts.out)?
+        .into_iter()
+        .filter(|p| kept_runs.iter().any(|(n, r)| n == kept[p.study].name() && *r == p.name))
+        .collect();
+    Ok((kept, plans))
+}
+
+/// Whether `--runs` entry `want` (`RUN` or `STUDY/RUN`) names run `run` of study `study`.
+fn names_run(want: &str, study: &str, run: &str) -> bool {
+    match want.split_once('/') {
+        Some((s, r)) => s == study && r == run,
+        None => want == run,
+    }
+}
+
+/// The runs `--runs` names (each must name at least one run of the studies
+/// selected, in this profile), with the sentence the report states.
+fn runs_subset(studies: Vec<Study>, plans: Vec<RunPlan>, opts: &Options) -> Result<(Vec<Study>, Vec<RunPlan>, Option<String>)> {
+    for want in &opts.runs {
+        if !plans.iter().any(|p| names_run(want, studies[p.study].name(), &p.name)) {
+            let known: Vec<String> = plans.iter().take(KNOWN_RUNS_LISTED).map(|p| format!("{}/{}", studies[p.study].name(), p.name)).collect();
+            let more = if plans.len() > KNOWN_RUNS_LISTED { format!(", … ({} in all; `verify plan` lists them)", plans.len()) } else { String::new() };
+            return Err(SphError::Usage(format!(
+                "--runs: no run `{want}` in the `{}` profile of the studies asked for (known: {}{more})",
+                opts.profile.name(),
+                known.join(", ")
+            )));
+        }
+    }
+    let total = plans.len();
+    let (kept, plans) = subset(studies, &plans, opts, |p, st| opts.runs.iter().any(|w| names_run(w, st.name(), &p.name)))?;
+    let note = format!("Only the runs asked for (`--runs`): {} of the {total} runs of the `{}` profile in the studies asked for.", plans.len(), opts.profile.name());
+    Ok((kept, plans, Some(note)))
+}
+
+/// How many run names a `--runs` error lists.
+const KNOWN_RUNS_LISTED: usize = 12;
+
 /// The studies with at least one finished run (here, or importable from
 /// `reuse_from`) and those runs only, re-planned so that the indices match, with
 /// the sentence the report states about what it leaves out.
 fn finished_subset(studies: Vec<Study>, plans: Vec<RunPlan>, opts: &Options) -> Result<(Vec<Study>, Vec<RunPlan>, Option<String>)> {
     let finished = |p: &RunPlan, st: &Study| finished_run_here(p, opts.profile).is_some() || find_import(p, st, opts.profile, &opts.reuse_from).is_some();
-    let done: Vec<(String, String)> = plans.iter().filter(|p| finished(p, &studies[p.study])).map(|p| (studies[p.study].name().to_string(), p.name.clone())).collect();
     let total = plans.len();
-    let kept: Vec<Study> = studies.into_iter().filter(|s| done.iter().any(|(n, _)| n == s.name())).collect();
-    let plans: Vec<RunPlan> = plan_all(&kept, opts.profile, &opts.out)?
-        .into_iter()
-        .filter(|p| done.iter().any(|(n, r)| n == kept[p.study].name() && *r == p.name))
-        .collect();
+    let (kept, plans) = subset(studies, &plans, opts, finished)?;
     if plans.is_empty() {
         return Err(SphError::Usage(format!("--finished-only: no run of the `{}` profile in the studies asked for is finished", opts.profile.name())));
     }

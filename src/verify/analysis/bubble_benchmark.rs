@@ -126,7 +126,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let (c_min, t_c) = extremum(&t, &circ, |a, b| a < b);
     let (cc_min, t_cc) = extremum(&t, &circ_contour, |a, b| a < b);
     let metrics: BTreeMap<String, f64> = [
-        ("finished", if summary.status == "ok" { 1.0 } else { 0.0 }),
+        ("finished", super::finished(summary)),
         ("centroid_z_end", *cz.last().unwrap_or(&f64::NAN)),
         ("rise_velocity_max", w_max),
         ("t_rise_velocity_max", t_w),

@@ -196,7 +196,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let mass = |ph: &str| super::mass_change(summary, ph);
     let rise_max = gap.first().map_or(f64::NAN, |g0| gap.iter().fold(f64::NEG_INFINITY, |m, g| m.max(g - g0)));
     let metrics: BTreeMap<String, f64> = [
-        ("finished", if summary.status == "ok" { 1.0 } else { 0.0 }),
+        ("finished", super::finished(summary)),
         ("tau_reached", summary.t_end * tau_per_s),
         ("front_end", *xs.last().unwrap_or(&f64::NAN)),
         ("height_end", *zs.last().unwrap_or(&f64::NAN)),

@@ -72,7 +72,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let (l2, emax) = errors((0..p.n_fluid).map(|i| (volume(&p, i), p.conc[i], exact(i))));
     let d_eff = (m2 - m0) / (4.0 * te);
     let metrics: BTreeMap<String, f64> = [
-        ("finished", if summary.status == "ok" { 1.0 } else { 0.0 }),
+        ("finished", super::finished(summary)),
         ("d_input", g.d),
         ("d_effective", d_eff),
         ("d_ratio", d_eff / g.d),

@@ -275,7 +275,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let (lowest_air, highest_water) = phase_extremes(&p);
     let mass = |ph: &str| super::mass_change(summary, ph);
     let metrics: BTreeMap<String, f64> = [
-        ("finished", if summary.status == "ok" { 1.0 } else { 0.0 }),
+        ("finished", super::finished(summary)),
         ("t_reached", summary.t_end),
         ("mean_error_26", e.mean_error_percent),
         ("relative_error", e.relative_error_percent),

@@ -70,11 +70,6 @@ pub fn pressure_jump(p: &Particles, centre: (f64, f64), r: f64, h: f64) -> (f64,
     (pin / nin as f64 - pout / nout as f64, nin, nout)
 }
 
-fn rms_speed(p: &Particles) -> f64 {
-    let s: f64 = (0..p.n_fluid).map(|i| p.vx[i] * p.vx[i] + p.vz[i] * p.vz[i]).sum();
-    (s / p.n_fluid.max(1) as f64).sqrt()
-}
-
 /// Measure one Laplace run.
 pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured> {
     let file = dir.join("run.json").display().to_string();
@@ -98,12 +93,12 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let late: Vec<f64> = t.iter().zip(&dps).filter(|(tk, _)| **tk >= half).map(|(_, d)| *d).collect();
     let dp = if late.is_empty() { f64::NAN } else { late.iter().sum::<f64>() / late.len() as f64 };
     let metrics: BTreeMap<String, f64> = [
-        ("finished", if summary.status == "ok" { 1.0 } else { 0.0 }),
+        ("finished", super::finished(summary)),
         ("dp", dp),
         ("dp_exact", exact),
         ("dp_error", (dp - exact).abs() / exact),
         ("max_speed_end", p.max_fluid_speed()),
-        ("rms_speed_end", rms_speed(&p)),
+        ("rms_speed_end", super::rms_speed(&p, |_| true)),
         ("max_speed_water_end", max_speed_of(&p, Phase::Water)),
     ]
     .into_iter()
@@ -150,6 +145,6 @@ mod tests {
         assert_eq!((nin, nout), (2, 1));
         assert!((dp - 2.0).abs() < 1e-12);
         p.vx = vec![0.0, 0.0, 0.0, 2.0];
-        assert!((rms_speed(&p) - 1.0).abs() < 1e-12);
+        assert!((crate::verify::analysis::rms_speed(&p, |_| true) - 1.0).abs() < 1e-12);
     }
 }

@@ -48,6 +48,26 @@ pub fn frames_with_masses<'a>(dir: &'a Path, case: &'a Case, summary: &'a RunSum
     }))
 }
 
+/// The `finished` metric: 1 when the run reached its end time (status "ok"), else 0.
+pub fn finished(summary: &RunSummary) -> f64 {
+    if summary.status == "ok" {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+/// RMS speed [m/s] over the fluid particles that `keep` selects, in index order
+/// (NaN without any).
+pub fn rms_speed(p: &crate::particles::Particles, keep: impl Fn(usize) -> bool) -> f64 {
+    let (s, n) = (0..p.n_fluid).filter(|&i| keep(i)).fold((0.0, 0usize), |(s, n), i| (s + p.vx[i] * p.vx[i] + p.vz[i] * p.vz[i], n + 1));
+    if n == 0 {
+        f64::NAN
+    } else {
+        (s / n as f64).sqrt()
+    }
+}
+
 /// Mass of one phase at the end minus at the start [kg/m] (NaN when not recorded).
 pub fn mass_change(summary: &RunSummary, phase: &str) -> f64 {
     summary.mass_end.get(phase).copied().unwrap_or(f64::NAN) - summary.mass_start.get(phase).copied().unwrap_or(f64::NAN)
@@ -155,5 +175,24 @@ impl AnalysisKind {
             .chain(self.scales())
             .find(|m| m.name == name)
             .map(|m| m.unit)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::particles::{Particles, Phase};
+
+    #[test]
+    fn rms_speed_over_the_selected_particles() {
+        let mut p = Particles::default();
+        p.push_fluid(0.0, 0.0, 1000.0, 1.0, Phase::Water);
+        p.push_fluid(0.1, 0.0, 1000.0, 1.0, Phase::Water);
+        p.push_fluid(0.2, 0.0, 1.2, 1.0, Phase::Air);
+        p.vx = vec![3.0, 0.0, 10.0];
+        p.vz = vec![0.0, 4.0, 0.0];
+        // water: speeds 3 and 4, RMS √(25/2); all three: √(125/3)
+        assert!((super::rms_speed(&p, |i| p.phase[i] == Phase::Water) - 12.5_f64.sqrt()).abs() < 1e-12);
+        assert!((super::rms_speed(&p, |_| true) - (125.0_f64 / 3.0).sqrt()).abs() < 1e-12);
+        assert!(super::rms_speed(&p, |_| false).is_nan());
     }
 }

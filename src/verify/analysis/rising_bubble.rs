@@ -164,7 +164,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let radius = nose.map_or(f64::NAN, |n| n.circle.r);
     let v32_nose = rise_velocity_32(summary.solver.gravity, radius, sp[0].rho0, sp[1].rho0);
     let metrics: BTreeMap<String, f64> = [
-        ("finished", if summary.status == "ok" { 1.0 } else { 0.0 }),
+        ("finished", super::finished(summary)),
         ("d_input", d),
         ("r_bubble", r),
         ("peak_end", top.map_or(f64::NAN, |i| p.conc[i])),

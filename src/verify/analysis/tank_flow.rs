@@ -104,8 +104,7 @@ fn mean_vz(p: &Particles, keep: impl Fn(usize) -> bool) -> f64 {
 
 /// RMS water speed [m/s] (NaN without water).
 pub fn rms_speed_water(p: &Particles) -> f64 {
-    let (s, n) = water(p).fold((0.0, 0usize), |(s, n), i| (s + p.vx[i] * p.vx[i] + p.vz[i] * p.vz[i], n + 1));
-    (s / n as f64).sqrt()
+    super::rms_speed(p, |i| p.phase[i] == Phase::Water)
 }
 
 /// Highest water particle per lid-gap window [m] (NaN where a window has none).
@@ -168,7 +167,7 @@ pub fn analyse(dir: &Path, case: &Case, summary: &RunSummary) -> Result<Measured
     let gap_max = cols[4].iter().copied().fold(f64::NAN, f64::max);
     let path_speed = water(&p).filter(|&i| e.in_path(p.x[i], p.z[i])).map(|i| p.vx[i].hypot(p.vz[i])).fold(f64::NAN, f64::max);
     let metrics: BTreeMap<String, f64> = [
-        ("finished", if summary.status == "ok" { 1.0 } else { 0.0 }),
+        ("finished", super::finished(summary)),
         ("max_speed_water_end", end(0)),
         ("rms_speed_water_end", end(1)),
         ("path_vz_end", end(2)),
