@@ -259,6 +259,8 @@ fn runs_names_the_runs_to_run_and_report() {
     // the two named again are reused, with --finished-only too
     o.finished_only = true;
     assert_eq!(run(&o).map(|d| (d.ran, d.reused)).unwrap(), (0, 2));
+    let index = std::fs::read_to_string(root.join("out/index.html")).unwrap();
+    assert!(index.contains("2 of the 4 runs of the `quick` profile in the studies asked for. Of those, only the finished ones: 2 of 2."), "{index}");
     // a name that is no run of the profile is refused before anything runs, naming it
     o.runs = vec!["tiny/dx_0.3".into()];
     let err = run(&o).unwrap_err().to_string();

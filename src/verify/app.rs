@@ -224,12 +224,16 @@ fn finished_subset(studies: Vec<Study>, plans: Vec<RunPlan>, opts: &Options) -> 
     if plans.is_empty() {
         return Err(SphError::Usage(format!("--finished-only: no run of the `{}` profile in the studies asked for is finished", opts.profile.name())));
     }
-    let note = format!(
-        "Only the finished runs: {} of the {total} runs of the `{}` profile in the studies asked for; `verify plan --profile {}` lists the others and what they cost.",
-        plans.len(),
-        opts.profile.name(),
-        opts.profile.name()
-    );
+    let note = if opts.runs.is_empty() {
+        format!(
+            "Only the finished runs: {} of the {total} runs of the `{}` profile in the studies asked for; `verify plan --profile {}` lists the others and what they cost.",
+            plans.len(),
+            opts.profile.name(),
+            opts.profile.name()
+        )
+    } else {
+        format!("Of those, only the finished ones: {} of {total}.", plans.len())
+    };
     Ok((kept, plans, Some(note)))
 }
 
