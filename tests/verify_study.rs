@@ -169,6 +169,12 @@ fn snapshot_plots_are_checked() {
     assert_names(&bad(from, &snap("times = [1.0]\ntime_scale = \"furlongs\"")), "plot[0].time_scale", "furlongs");
     assert_names(&bad(from, &snap("times = [1.0]\nmetric = \"mean_error_26\"")), "plot[0]", "no metric");
     assert_names(&bad(from, &format!("{from}\ntimes = [1.0]")), "plot[0].times", "only snapshots");
+    // a zoom on the air takes its box from a phase snapshots plot at the same times
+    let zoomed = GOOD.replacen(from, &snap("times = [0.5, 1.0]\nfield = \"phase\"\nzoom = \"air\""), 1);
+    assert_eq!(parse_study(&zoomed, "study.toml").unwrap().plot[0].zoom, Some(twophase_sph::verify::study::Zoom::Air));
+    assert_names(&bad(from, &snap("times = [1.0]\nfield = \"p\"\nzoom = \"air\"")), "plot[0].zoom", "phase");
+    assert!(parse_study(&GOOD.replacen(from, &snap("times = [1.0]\nzoom = \"bubble\""), 1), "study.toml").unwrap_err().to_string().contains("bubble"));
+    assert_names(&bad(from, &format!("{from}\nzoom = \"air\"")), "plot[0].times", "zoom");
 }
 
 #[test]

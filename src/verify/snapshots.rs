@@ -101,9 +101,52 @@ pub fn extract(study: &StudyFile, dir: &Path, case: &Case, summary: &RunSummary,
     Ok(out)
 }
 
+/// Padding of a zoom box on each side, as a fraction of its larger side.
+pub const ZOOM_PAD: f64 = 0.25;
+
+/// The box (x_min, x_max, z_min, z_max) [m] round the air particles of `snaps`
+/// (`phase` snapshots: value 1), padded by [`ZOOM_PAD`] of its larger side on each
+/// side; None without any air.
+pub fn air_box<'a>(snaps: impl IntoIterator<Item = &'a Snapshot>) -> Option<[f64; 4]> {
+    let air = Phase::Air as usize as f32;
+    let mut b = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+    for q in snaps.into_iter().filter(|s| s.field == "phase").flat_map(|s| &s.points).filter(|q| q[2] == air) {
+        let (x, z) = (q[0] as f64, q[1] as f64);
+        b = [b[0].min(x), b[1].max(x), b[2].min(z), b[3].max(z)];
+    }
+    if !(b[0] <= b[1] && b[2] <= b[3]) {
+        return None;
+    }
+    let pad = ZOOM_PAD * (b[1] - b[0]).max(b[3] - b[2]);
+    Some([b[0] - pad, b[1] + pad, b[2] - pad, b[3] + pad])
+}
+
+/// The points of `points` inside the box `b` (x_min, x_max, z_min, z_max) [m].
+pub fn crop(points: &[[f32; 3]], b: [f64; 4]) -> Vec<[f32; 3]> {
+    points.iter().filter(|q| (b[0]..=b[1]).contains(&(q[0] as f64)) && (b[2]..=b[3]).contains(&(q[1] as f64))).copied().collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    fn snap(field: &str, points: Vec<[f32; 3]>) -> Snapshot {
+        Snapshot { plot: 0, requested: 0.0, t: 0.0, field: field.into(), points }
+    }
+    #[test]
+    fn air_box_is_padded_round_the_air_only() {
+        let water_and_air = snap("phase", vec![[0.0, 0.0, 0.0], [1.0, 1.0, 1.0], [1.2, 1.4, 1.0], [2.4, 2.4, 2.0]]);
+        let later = snap("phase", vec![[1.1, 1.6, 1.0]]);
+        // a C snapshot's values are not phases: its 1.0 is no air
+        let c = snap("C", vec![[0.0, 2.0, 1.0]]);
+        let b = air_box([&water_and_air, &later, &c]).unwrap();
+        // air spans x 1.0–1.2, z 1.0–1.6: padded by 0.25 × 0.6 = 0.15
+        for (got, want) in b.iter().zip([0.85, 1.35, 0.85, 1.75]) {
+            assert!((got - want).abs() < 1e-6, "{b:?}");
+        }
+        assert_eq!(crop(&water_and_air.points, b), vec![[1.0, 1.0, 1.0], [1.2, 1.4, 1.0]]);
+        assert_eq!(air_box([&snap("phase", vec![[0.0, 0.0, 0.0]])]), None, "no air, no box");
+        assert_eq!(air_box([&c]), None);
+    }
     #[test]
     fn values_by_field_and_walls_only_by_phase() {
         let mut p = Particles::default();

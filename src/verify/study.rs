@@ -64,6 +64,8 @@
 //! time_scale = "tau_per_s"             # also for metric_vs_time: plot against τ
 //! time_label = "τ = t√(2g/C) [-]"
 //! field = "phase"                      # or p, rho, speed, vx, vz, C
+//! zoom = "air"                         # also each run's panels cropped to its air
+//!                                      # (from a `phase` snapshots plot at the same times)
 //! ```
 //!
 //! Unknown fields are errors; every error names the file and the field.
@@ -367,6 +369,17 @@ pub struct PlotSpec {
     pub time_label: Option<String>,
     /// Field the snapshots are coloured by (`phase`, `p`, `rho`, `speed`, `vx`, `vz`, `C`).
     pub field: Option<String>,
+    /// Also draw each run's panels cropped to a region (snapshots).
+    pub zoom: Option<Zoom>,
+}
+
+/// The region a zoomed snapshots picture is cropped to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Zoom {
+    /// The box round the run's air particles at the plot's times (taken from a
+    /// `phase` snapshots plot of the study at the same times), padded.
+    Air,
 }
 
 impl PlotSpec {

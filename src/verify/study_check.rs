@@ -271,6 +271,14 @@ fn check_bounds(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<()> 
     Ok(())
 }
 
+/// Whether the study has a `phase` snapshots plot at every one of `times`.
+fn phase_snapshots_at(spec: &StudyFile, times: &[f64]) -> bool {
+    use super::study::PlotKind;
+    let phase: Vec<&[f64]> =
+        spec.plot.iter().filter(|q| q.kind == PlotKind::Snapshots && super::snapshots::field_of(q) == "phase").map(|q| q.times.as_deref().unwrap_or_default()).collect();
+    times.iter().all(|t| phase.iter().any(|ts| ts.contains(t)))
+}
+
 /// Most panels a snapshots plot may ask for.
 pub const MAX_SNAPSHOTS: usize = 12;
 
@@ -308,8 +316,11 @@ fn check_plots(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<()> {
                 return Err(err(file, format!("{field}.time_scale"), format!("`{s}`: a scale of analysis {kind:?} (known: {})", scales.join(", "))));
             }
         }
-        if p.kind != PlotKind::Snapshots && (p.times.is_some() || p.field.is_some()) {
-            return Err(err(file, format!("{field}.times"), "only snapshots plots take times or a field"));
+        if p.kind != PlotKind::Snapshots && (p.times.is_some() || p.field.is_some() || p.zoom.is_some()) {
+            return Err(err(file, format!("{field}.times"), "only snapshots plots take times, a field or a zoom"));
+        }
+        if p.zoom.is_some() && !phase_snapshots_at(spec, p.times.as_deref().unwrap_or_default()) {
+            return Err(err(file, format!("{field}.zoom"), "zoom = \"air\" takes the air from a `phase` snapshots plot of the same times: add one"));
         }
         match p.kind {
             PlotKind::Snapshots => {

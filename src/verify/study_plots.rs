@@ -5,7 +5,7 @@
 //! snapshots at chosen times (Fig. 11).
 
 use super::evaluate::{curve_points, ref_columns, unit_of};
-use super::study::{PlotKind, PlotSpec};
+use super::study::{PlotKind, PlotSpec, Zoom};
 use super::study_ctx::Ctx;
 use crate::error::{Result, SphError};
 use crate::report::format::sig_trim;
@@ -243,14 +243,23 @@ fn snapshots(c: &Ctx, index: usize, spec: &PlotSpec) -> Result<Vec<(String, Stri
         };
         let file = format!("snapshots_{index}_{}.svg", r.run);
         let svg = render_scatter(&picture).map_err(|e| SphError::io(c.dir.join(&file), std::io::Error::other(e)))?;
-        let caption = format!(
-            "Particles coloured by {} at {} = {}{suffix}, run {}",
-            super::snapshots::field_label(field),
-            symbol,
-            snaps.iter().map(|s| sig_trim(s.requested, 4)).collect::<Vec<_>>().join(", "),
-            r.run
-        );
-        out.push((caption, c.write(&file, &svg)?));
+        let times = snaps.iter().map(|s| sig_trim(s.requested, 4)).collect::<Vec<_>>().join(", ");
+        let caption = format!("Particles coloured by {} at {} = {}{suffix}, run {}", super::snapshots::field_label(field), symbol, times, r.run);
+        out.push((caption.clone(), c.write(&file, &svg)?));
+        if spec.zoom == Some(Zoom::Air) {
+            let air = r.measured.snapshots.iter().filter(|s| s.field == "phase" && snaps.iter().any(|q| q.requested == s.requested));
+            if let Some(b) = super::snapshots::air_box(air) {
+                let region = format!("x {}–{} m, z {}–{} m", sig_trim(b[0], 3), sig_trim(b[1], 3), sig_trim(b[2], 3), sig_trim(b[3], 3));
+                let zoomed = Scatter {
+                    title: format!("{}, zoomed on the air ({region})", picture.title),
+                    panels: picture.panels.iter().map(|p| Panel { caption: p.caption.clone(), points: super::snapshots::crop(&p.points, b) }).collect(),
+                    ..picture
+                };
+                let file = format!("snapshots_{index}_{}_zoom.svg", r.run);
+                let svg = render_scatter(&zoomed).map_err(|e| SphError::io(c.dir.join(&file), std::io::Error::other(e)))?;
+                out.push((format!("{caption}, zoomed on the air ({region}; the box round its particles at these times, padded by a quarter of its larger side)"), c.write(&file, &svg)?));
+            }
+        }
     }
     Ok(out)
 }
