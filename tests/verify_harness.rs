@@ -267,6 +267,8 @@ fn runs_names_the_runs_to_run_and_report() {
     assert!(err.contains("--runs: no run `tiny/dx_0.3` in the `quick` profile") && err.contains("tiny/dx_0.1__cfl_default"), "{err}");
     o.runs = vec!["other/dx_0.1__cfl_low".into()];
     assert!(run(&o).unwrap_err().to_string().contains("no run `other/dx_0.1__cfl_low`"));
+    o.shard = Some((0, 2));
+    assert!(run(&o).unwrap_err().to_string().contains("--runs and --shard do not combine"));
 }
 
 #[test]

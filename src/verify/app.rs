@@ -105,6 +105,9 @@ fn prepare(opts: &Options) -> Result<(Vec<Study>, RefData, Vec<RunPlan>)> {
 
 /// Run the studies (or this shard's runs) and, unless sharded, write the report.
 pub fn run(opts: &Options) -> Result<Outcome> {
+    if opts.shard.is_some() && !opts.runs.is_empty() {
+        return Err(SphError::Usage("--runs and --shard do not combine: `verify merge` rebuilds every run of the shards' studies".into()));
+    }
     let (studies, refs, plans) = prepare(opts)?;
     let (studies, plans, asked) = if opts.runs.is_empty() { (studies, plans, None) } else { runs_subset(studies, plans, opts)? };
     let (studies, plans, finished) = if opts.finished_only { finished_subset(studies, plans, opts)? } else { (studies, plans, None) };
