@@ -97,18 +97,25 @@ fn colour_of(c: &Colouring, v: f32) -> RGBColor {
     }
 }
 
-/// The x and z window of every point, padded ((0, 1) when there are none).
-fn window(panels: &[Panel]) -> ((f64, f64), (f64, f64)) {
+/// The box (x_min, x_max, z_min, z_max) [m] of the points' finite positions
+/// (None when there are none).
+pub fn bounds<'a>(points: impl IntoIterator<Item = &'a [f32; 3]>) -> Option<[f64; 4]> {
     let mut b = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
-    for q in panels.iter().flat_map(|p| &p.points) {
+    for q in points {
         let (x, z) = (q[0] as f64, q[1] as f64);
         if x.is_finite() && z.is_finite() {
             b = [b[0].min(x), b[1].max(x), b[2].min(z), b[3].max(z)];
         }
     }
-    if !(b[0] < b[1] && b[2] < b[3]) {
-        return ((0.0, 1.0), (0.0, 1.0));
-    }
+    (b[0] <= b[1] && b[2] <= b[3]).then_some(b)
+}
+
+/// The x and z window of every point, padded ((0, 1) when there are none).
+fn window(panels: &[Panel]) -> ((f64, f64), (f64, f64)) {
+    let b = match bounds(panels.iter().flat_map(|p| &p.points)) {
+        Some(b) if b[0] < b[1] && b[2] < b[3] => b,
+        _ => return ((0.0, 1.0), (0.0, 1.0)),
+    };
     let pad = PAD * (b[1] - b[0]).max(b[3] - b[2]);
     ((b[0] - pad, b[1] + pad), (b[2] - pad, b[3] + pad))
 }

@@ -109,14 +109,7 @@ pub const ZOOM_PAD: f64 = 0.25;
 /// side; None without any air.
 pub fn air_box<'a>(snaps: impl IntoIterator<Item = &'a Snapshot>) -> Option<[f64; 4]> {
     let air = Phase::Air as usize as f32;
-    let mut b = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
-    for q in snaps.into_iter().filter(|s| s.field == "phase").flat_map(|s| &s.points).filter(|q| q[2] == air) {
-        let (x, z) = (q[0] as f64, q[1] as f64);
-        b = [b[0].min(x), b[1].max(x), b[2].min(z), b[3].max(z)];
-    }
-    if !(b[0] <= b[1] && b[2] <= b[3]) {
-        return None;
-    }
+    let b = crate::report::scatter::bounds(snaps.into_iter().filter(|s| s.field == "phase").flat_map(|s| &s.points).filter(|q| q[2] == air))?;
     let pad = ZOOM_PAD * (b[1] - b[0]).max(b[3] - b[2]);
     Some([b[0] - pad, b[1] + pad, b[2] - pad, b[3] + pad])
 }

@@ -241,11 +241,13 @@ fn snapshots(c: &Ctx, index: usize, spec: &PlotSpec) -> Result<Vec<(String, Stri
             colouring,
             panels,
         };
-        let file = format!("snapshots_{index}_{}.svg", r.run);
-        let svg = render_scatter(&picture).map_err(|e| SphError::io(c.dir.join(&file), std::io::Error::other(e)))?;
+        let draw = |file: String, s: &Scatter| -> Result<String> {
+            let svg = render_scatter(s).map_err(|e| SphError::io(c.dir.join(&file), std::io::Error::other(e)))?;
+            c.write(&file, &svg)
+        };
         let times = snaps.iter().map(|s| sig_trim(s.requested, 4)).collect::<Vec<_>>().join(", ");
         let caption = format!("Particles coloured by {} at {} = {}{suffix}, run {}", super::snapshots::field_label(field), symbol, times, r.run);
-        out.push((caption.clone(), c.write(&file, &svg)?));
+        out.push((caption.clone(), draw(format!("snapshots_{index}_{}.svg", r.run), &picture)?));
         if spec.zoom == Some(Zoom::Air) {
             let air = r.measured.snapshots.iter().filter(|s| s.field == "phase" && snaps.iter().any(|q| q.requested == s.requested));
             if let Some(b) = super::snapshots::air_box(air) {
@@ -256,8 +258,7 @@ fn snapshots(c: &Ctx, index: usize, spec: &PlotSpec) -> Result<Vec<(String, Stri
                     ..picture
                 };
                 let file = format!("snapshots_{index}_{}_zoom.svg", r.run);
-                let svg = render_scatter(&zoomed).map_err(|e| SphError::io(c.dir.join(&file), std::io::Error::other(e)))?;
-                out.push((format!("{caption}, zoomed on the air ({region}; the box round its particles at these times, padded by a quarter of its larger side)"), c.write(&file, &svg)?));
+                out.push((format!("{caption}, zoomed on the air ({region}; the box round its particles at these times, padded by a quarter of its larger side)"), draw(file, &zoomed)?));
             }
         }
     }
