@@ -26,7 +26,7 @@ use crate::physics::surface_tension::{InterfaceFields, InterfaceOptions, Pairs};
 use crate::scheme::Scheme;
 use crate::symmetric_pass::PairBuffer;
 use crate::rates::{concentration_norms, density_gradients, evaluate_with, needs_kernel_values, needs_pair_kernel, needs_sound_speeds, particle_fields, AuxFields, Rate, RateSink, Store};
-use crate::stage::{FinalStage, NextState, StageOutputs, StageReport, Staged};
+use crate::stage::{advance, FinalStage, NextState, StageOutputs, StageReport, Staged};
 use crate::case::schema::Domain;
 use crate::timestep::{from_limits, time_step, LimitsSink, ParticleLimits, TimeStep};
 use rayon::prelude::*;
@@ -452,17 +452,13 @@ impl Integrator {
         let fields = (&mut p.p[..n], &mut volume[..], sink, &p.mass[..n], &p.phase[..n]);
         let report = (state, saved, (&mut p.conc[..n], &mut conc0[..]), fields, &rates[..]).into_par_iter().enumerate().map(|(i, ((x, z, vx, vz, rho), (x0, z0, vx0, vz0, rho0), (c, c0), (pr, v, snd, m, ph), r))| {
             (*x0, *z0, *vx0, *vz0, *rho0) = (*x, *z, *vx, *vz, *rho);
-            *x = *x0 + s * (*vx0 + r.xsph_vx);
-            *z = *z0 + s * (*vz0 + r.xsph_vz);
-            *vx = *vx0 + s * r.ax;
-            *vz = *vz0 + s * r.az;
-            *rho = *rho0 + s * r.drho;
             if conc {
                 *c0 = *c;
-                *c = *c0 + s * r.dconc;
             }
+            let vals = advance([*x0, *z0, *vx0, *vz0, *rho0, *c], [*vx0, *vz0], r, s, conc);
+            [*x, *z, *vx, *vz, *rho, *c] = vals;
             let k = &params.phases[ph.fluid_index()];
-            let st = Staged { m: *m, vals: [*x, *z, *vx, *vz, *rho, *c], moved: skin.moved(i, *x, *z), c_eval: None };
+            let st = Staged { m: *m, vals, moved: skin.moved(i, vals[0], vals[1]), c_eval: None };
             outs.particle((pr, v, snd), k, st, r)
         });
         let report = report.reduce(|| StageReport::EMPTY, StageReport::join);

@@ -43,6 +43,15 @@ pub(crate) struct Staged {
     pub(crate) c_eval: Option<f64>,
 }
 
+/// φ^n + s·rate for (x, z, vx, vz, ρ, C): `saved` is φ^n, the positions
+/// advance with the velocity `v` plus XSPH, and C only with `conc` (else
+/// `saved`'s C is kept). The one update both stages make.
+#[inline(always)]
+pub(crate) fn advance(saved: [f64; 6], v: [f64; 2], r: &Rate, s: f64, conc: bool) -> [f64; 6] {
+    let [x, z, vx, vz, rho, c] = saved;
+    [x + s * (v[0] + r.xsph_vx), z + s * (v[1] + r.xsph_vz), vx + s * r.ax, vz + s * r.az, rho + s * r.drho, if conc { c + s * r.dconc } else { c }]
+}
+
 impl StageOutputs {
     /// One particle's pressure (24) and, as asked, volume and sound speed from
     /// its new density into (p, V, c), and its report: its state check and,
@@ -175,14 +184,11 @@ impl RateSink for FinalStage<'_> {
         let report = (out, state, fields).into_par_iter().enumerate().map(|(i, (rate, (x, z, vx, vz, rho), (c, pr, v, snd)))| {
             let r = rate_of(i);
             *rate = r;
-            *x = x0[i] + s * (p.vx[i] + r.xsph_vx);
-            *z = z0[i] + s * (p.vz[i] + r.xsph_vz);
-            *vx = vx0[i] + s * r.ax;
-            *vz = vz0[i] + s * r.az;
-            *rho = rho0[i] + s * r.drho;
-            *c = if conc { conc0[i] + s * r.dconc } else { p.conc[i] };
+            let c_n = if conc { conc0[i] } else { p.conc[i] };
+            let vals = advance([x0[i], z0[i], vx0[i], vz0[i], rho0[i], c_n], [p.vx[i], p.vz[i]], &r, s, conc);
+            [*x, *z, *vx, *vz, *rho, *c] = vals;
             let k = &params.phases[p.phase[i].fluid_index()];
-            let st = Staged { m: p.mass[i], vals: [*x, *z, *vx, *vz, *rho, *c], moved: skin.moved(i, *x, *z), c_eval: c_eval.get(i).copied() };
+            let st = Staged { m: p.mass[i], vals, moved: skin.moved(i, vals[0], vals[1]), c_eval: c_eval.get(i).copied() };
             outs.particle((pr, v, snd), k, st, &r)
         });
         report.reduce(|| StageReport::EMPTY, StageReport::join)
