@@ -157,6 +157,31 @@ fn curve_x_shift_must_be_finite_and_stride_at_least_1() {
 }
 
 #[test]
+fn delays_name_a_curve_a_time_and_a_new_metric() {
+    let study = |delay: &str| {
+        format!(
+            "{GOOD}[[curve]]\nname = \"err\"\nmetric = \"mean_error_26\"\nfile = \"zamanipour_2017_table2.csv\"\nx = \"t_s\"\ny = \"grenier_et_al_percent\"\nlabel = \"Table 2\"\n[[delay]]\n{delay}"
+        )
+    };
+    let spec = parse_study(&study("name = \"err_delay\"\ncurve = \"err\"\nat = 1.0\nrelative = true\n"), "study.toml").unwrap();
+    assert_eq!((spec.delay[0].at, spec.delay[0].relative), (1.0, true));
+    assert!(twophase_sph::verify::study_check::known_metrics(&spec).contains(&"err_delay".to_string()));
+    assert!(!parse_study(&study("name = \"d\"\ncurve = \"err\"\nat = 1.0\n"), "study.toml").unwrap().delay[0].relative, "relative defaults to false");
+    let e = parse_study(&study("name = \"d\"\ncurve = \"nothing\"\nat = 1.0\n"), "study.toml").expect_err("unknown curve");
+    assert_names(&e, "delay[0].curve", "nothing");
+    for at in ["0.0", "-1.0", "nan"] {
+        let e = parse_study(&study(&format!("name = \"d\"\ncurve = \"err\"\nat = {at}\n")), "study.toml").expect_err("bad time");
+        assert_names(&e, "delay[0].at", "> 0");
+    }
+    for taken in ["mean_error_26", "err_l2", "a b"] {
+        let e = parse_study(&study(&format!("name = \"{taken}\"\ncurve = \"err\"\nat = 1.0\n")), "study.toml").expect_err("name taken");
+        assert_names(&e, "delay[0].name", "new name");
+    }
+    let twice = study("name = \"d\"\ncurve = \"err\"\nat = 1.0\n[[delay]]\nname = \"d\"\ncurve = \"err\"\nat = 2.0\n");
+    assert_names(&parse_study(&twice, "study.toml").expect_err("twice"), "delay[1].name", "new name");
+}
+
+#[test]
 fn snapshot_plots_are_checked() {
     let snap = |body: &str| format!("kind = \"snapshots\"\n{body}");
     let from = "kind = \"metric_vs_axis\"\nmetric = \"mean_error_26\"\naxis = \"numerics.dx\"";

@@ -1,6 +1,7 @@
 //! Metrics over particle states and time series: plain functions, unit-tested on
 //! hand-made data. `hydrostatic` (eq. 26 and Table 2's relative error), `curve`
-//! (L1/L2/L∞ against a reference curve), `convergence` (observed order).
+//! (L1/L2/L∞ against a reference curve), `delay` (how late a series follows one),
+//! `convergence` (observed order).
 
 pub mod convergence;
 pub mod grid_convergence;
@@ -9,5 +10,6 @@ pub mod bubble_front;
 pub mod colour;
 pub mod colour_contour;
 pub mod curve;
+pub mod delay;
 pub mod hydrostatic;
 pub mod wall_load;

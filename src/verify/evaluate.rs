@@ -1,12 +1,12 @@
 //! Comparing runs with references and bounds: the reference value of a metric for
 //! a run (the row of a reference table matching the run's parameter, at the stated
-//! time), the L1/L2/L∞ norms of a time series against a reference curve, each
-//! bound's verdict, the observed order along a resolution axis (ours and the
+//! time), the L1/L2/L∞ norms of a time series against a reference curve and its
+//! delays behind it, each bound's verdict, the observed order along a resolution axis (ours and the
 //! reference table's own), and the `summary.json` rows.
 
 use super::reference::{read_table, RefTable};
 use super::result::RunResult;
-use super::study::{Bound, CurveReference, PointReference, Study, TIMES_ONE, TIMES_REFERENCE};
+use super::study::{Bound, CurveReference, DelayReference, PointReference, Study, TIMES_ONE, TIMES_REFERENCE};
 use super::study_check::{known_metrics, CURVE_NORMS};
 use super::summary::{solver_text, SummaryRow};
 use super::Profile;
@@ -14,6 +14,7 @@ use crate::error::{Result, SphError};
 use crate::metrics::convergence::{observed_order, ObservedOrder};
 use crate::metrics::grid_convergence::{grid_convergence, levels, GridConvergence, Level};
 use crate::metrics::curve::curve_norms;
+use crate::metrics::delay::{delay, DelayInput};
 use crate::report::format::sig_trim;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -127,7 +128,18 @@ pub fn curve_metrics(c: &CurveReference, refs: &RefData, run: &RunResult) -> [(S
     [0, 1, 2].map(|k| (format!("{}_{}", c.name, CURVE_NORMS[k]), v[k]))
 }
 
-/// Add the curve norms to each run's metrics.
+/// A delay's value for a run [s] (NaN when its curve is not found or the series
+/// never reaches the reference's value, see `metrics::delay`).
+pub fn delay_metric(d: &DelayReference, study: &Study, refs: &RefData, run: &RunResult) -> f64 {
+    let Some(c) = study.spec.curve.iter().find(|c| c.name == d.curve) else { return f64::NAN };
+    let all = CurveReference { stride: None, x_min: None, x_max: None, ..c.clone() };
+    let (rt, ry) = curve_points(&all, refs, &run.measured.scales);
+    let ys = run.measured.series.columns.get(&c.metric).cloned().unwrap_or_default();
+    let input = DelayInput { ours_t: &run.measured.series.t, ours_y: &ys, ref_t: &rt, ref_y: &ry };
+    delay(input, d.at, d.relative).unwrap_or(f64::NAN)
+}
+
+/// Add the curve norms and delays to each run's metrics.
 pub fn add_curve_metrics(study: &Study, refs: &RefData, runs: &mut [RunResult]) {
     for run in runs.iter_mut() {
         for c in &study.spec.curve {
@@ -138,6 +150,12 @@ pub fn add_curve_metrics(study: &Study, refs: &RefData, runs: &mut [RunResult]) 
                 run.measured.metrics.insert(k, v);
             }
         }
+        for d in &study.spec.delay {
+            if study.spec.curve.iter().any(|c| c.name == d.curve && c.applies_to(&run.coords)) {
+                let v = delay_metric(d, study, refs, run);
+                run.measured.metrics.insert(d.name.clone(), v);
+            }
+        }
     }
 }
 
@@ -146,6 +164,9 @@ pub fn unit_of(study: &Study, metric: &str) -> String {
     let kind = study.spec.study.analysis;
     if let Some(u) = kind.unit_of(metric) {
         return u.to_string();
+    }
+    if study.spec.delay.iter().any(|d| d.name == metric) {
+        return "s".into();
     }
     study
         .spec

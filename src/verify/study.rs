@@ -40,6 +40,12 @@
 //! #                                     # compared with the run at x − 0.175 (run time shifted +0.175)
 //! # stride = 25                         # every 25th of the points left, from the first (default 1)
 //!
+//! [[delay]]                            # how late a curve's series reaches the reference's value
+//! name = "table2_delay"                # the metric it yields [s]: t* − at
+//! curve = "table2"                     # a [[curve]]'s name: its series and reference
+//! at = 1.0                             # the reference's value at this time [s] ...
+//! relative = true                      # ... each series divided by its first value (default false)
+//!
 //! [[bound]]                            # metric op value × times
 //! metric = "max_speed_end"
 //! op = "<"                             # <, <=, >, >=, ==
@@ -85,6 +91,8 @@ pub struct StudyFile {
     pub reference: Vec<PointReference>,
     #[serde(default)]
     pub curve: Vec<CurveReference>,
+    #[serde(default)]
+    pub delay: Vec<DelayReference>,
     #[serde(default)]
     pub bound: Vec<Bound>,
     #[serde(default)]
@@ -248,6 +256,22 @@ impl CurveReference {
             format!("{} (simulated time shifted by {:+} in {})", self.label, self.x_shift, self.x)
         }
     }
+}
+
+/// How late a curve's series reaches its reference's value at one time
+/// (`metrics::delay`): yields the metric `name` [s], t* − `at`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DelayReference {
+    pub name: String,
+    /// The `[[curve]]` (by name) whose series and reference points it takes (all
+    /// of them: not strided, not cut by `x_min`/`x_max`; shifted and scaled alike).
+    pub curve: String,
+    /// The reference time t_r [s, on the run's time axis].
+    pub at: f64,
+    /// Divide ours and the reference by their own first values first.
+    #[serde(default)]
+    pub relative: bool,
 }
 
 /// Comparison of a bound.

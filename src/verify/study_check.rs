@@ -28,12 +28,14 @@ fn check_sets(sets: &[String], file: &str, field: &str) -> Result<()> {
     Ok(())
 }
 
-/// Metric names a study can tabulate or bound: its `metrics` plus each curve's norms.
+/// Metric names a study can tabulate or bound: its `metrics`, each curve's norms
+/// and each delay.
 pub fn known_metrics(spec: &StudyFile) -> Vec<String> {
     let mut v = spec.study.metrics.clone();
     for c in &spec.curve {
         v.extend(CURVE_NORMS.iter().map(|n| format!("{}_{n}", c.name)));
     }
+    v.extend(spec.delay.iter().map(|d| d.name.clone()));
     v
 }
 
@@ -234,6 +236,25 @@ fn check_references(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<
     Ok(())
 }
 
+fn check_delays(spec: &StudyFile, file: &str) -> Result<()> {
+    for (k, d) in spec.delay.iter().enumerate() {
+        let field = format!("delay[{k}]");
+        let norm = |c: &super::study::CurveReference| CURVE_NORMS.iter().any(|n| d.name == format!("{}_{n}", c.name));
+        let taken = spec.study.metrics.contains(&d.name) || spec.curve.iter().any(norm) || spec.delay[..k].iter().any(|o| o.name == d.name);
+        if !is_plain_name(&d.name) || taken {
+            return Err(err(file, format!("{field}.name"), "a new name of letters, digits, _ and -, not a metric's, a curve norm's or another delay's"));
+        }
+        if !spec.curve.iter().any(|c| c.name == d.curve) {
+            let names: Vec<&str> = spec.curve.iter().map(|c| c.name.as_str()).collect();
+            return Err(err(file, format!("{field}.curve"), format!("`{}` is not a [[curve]] of this study (known: {})", d.curve, names.join(", "))));
+        }
+        if !(d.at.is_finite() && d.at > 0.0) {
+            return Err(err(file, format!("{field}.at"), "a time > 0 [s] on the run's time axis"));
+        }
+    }
+    Ok(())
+}
+
 fn check_bounds(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<()> {
     let metrics = known_metrics(spec);
     for (k, b) in spec.bound.iter().enumerate() {
@@ -384,6 +405,7 @@ pub fn validate(spec: &StudyFile, file: &str) -> Result<()> {
     check_profiles(spec, file)?;
     check_metric_names(spec, s.analysis, file)?;
     check_references(spec, s.analysis, file)?;
+    check_delays(spec, file)?;
     check_bounds(spec, s.analysis, file)?;
     check_plots(spec, s.analysis, file)
 }

@@ -72,6 +72,21 @@ fn extra_coords(r: &RunResult) -> Vec<(String, String)> {
         .collect()
 }
 
+/// What a delay metric measures, for the results page's metric list.
+fn delay_about(spec: &super::study::StudyFile, d: &super::study::DelayReference) -> String {
+    let Some(k) = spec.curve.iter().find(|k| k.name == d.curve) else { return String::new() };
+    let how = if d.relative { ", each divided by its own first value" } else { "" };
+    format!(
+        "how late `{}` first reaches {}'s value at t = {} s (`{}`, column `{}`{how}): the time it does, linear between frames, minus {} s; NaN when it never does",
+        k.metric,
+        k.shown_label(),
+        d.at,
+        k.file,
+        k.y,
+        d.at
+    )
+}
+
 fn results_csv(c: &Ctx) -> Table {
     let metrics = known_metrics(&c.study.spec);
     let first = c.runs.first();
@@ -235,7 +250,8 @@ fn write_results(c: &Ctx, orders: &[OrderFit]) -> Result<Vec<(String, String)>> 
     }
     let _ = writeln!(md, "## Metrics\n");
     for m in known_metrics(spec) {
-        let about = kind.metrics().iter().find(|x| x.name == m).map_or_else(
+        let delay = spec.delay.iter().find(|d| d.name == m).map(|d| delay_about(spec, d));
+        let about = kind.metrics().iter().find(|x| x.name == m).map(|x| x.about.to_string()).or(delay).unwrap_or_else(
             || {
                 spec.curve.iter().find(|k| m.starts_with(&format!("{}_", k.name))).map_or(String::new(), |k| {
                     format!(
@@ -248,7 +264,6 @@ fn write_results(c: &Ctx, orders: &[OrderFit]) -> Result<Vec<(String, String)>> 
                     )
                 })
             },
-            |x| x.about.to_string(),
         );
         let _ = writeln!(md, "- `{m}` [{}]: {about}", unit_of(c.study, &m));
     }
