@@ -1,13 +1,13 @@
 //! Comparing runs with references and bounds: the reference value of a metric for
 //! a run (the row of a reference table matching the run's parameter, at the stated
 //! time), the L1/L2/L∞ norms of a time series against a reference curve and its
-//! delays behind it, each bound's verdict, the observed order along a resolution axis (ours and the
-//! reference table's own), and the `summary.json` rows.
+//! delays behind it, each bound's verdict, the observed order along a resolution
+//! axis (ours and the reference table's own), and the `summary.json` rows.
 
 use super::reference::{read_table, RefTable};
 use super::result::RunResult;
 use super::study::{Bound, CurveReference, DelayReference, PointReference, Study, TIMES_ONE, TIMES_REFERENCE};
-use super::study_check::{known_metrics, CURVE_NORMS};
+use super::study_check::{curve_norm_names, known_metrics};
 use super::summary::{solver_text, SummaryRow};
 use super::Profile;
 use crate::error::{Result, SphError};
@@ -125,13 +125,13 @@ pub fn curve_metrics(c: &CurveReference, refs: &RefData, run: &RunResult) -> [(S
     let ys = run.measured.series.columns.get(&c.metric).cloned().unwrap_or_default();
     let n = curve_norms_of(c, refs, &run.measured.scales, &run.measured.series.t, &ys);
     let v = n.map_or([f64::NAN; 3], |n| [n.l1, n.l2, n.linf]);
-    [0, 1, 2].map(|k| (format!("{}_{}", c.name, CURVE_NORMS[k]), v[k]))
+    let [a, b, n] = curve_norm_names(c);
+    [(a, v[0]), (b, v[1]), (n, v[2])]
 }
 
-/// A delay's value for a run [s] (NaN when its curve is not found or the series
-/// never reaches the reference's value, see `metrics::delay`).
-pub fn delay_metric(d: &DelayReference, study: &Study, refs: &RefData, run: &RunResult) -> f64 {
-    let Some(c) = study.spec.curve.iter().find(|c| c.name == d.curve) else { return f64::NAN };
+/// A delay's value for a run [s], on its curve `c` (NaN when the series never
+/// reaches the reference's value, see `metrics::delay`).
+pub fn delay_metric(d: &DelayReference, c: &CurveReference, refs: &RefData, run: &RunResult) -> f64 {
     let all = CurveReference { stride: None, x_min: None, x_max: None, ..c.clone() };
     let (rt, ry) = curve_points(&all, refs, &run.measured.scales);
     let ys = run.measured.series.columns.get(&c.metric).cloned().unwrap_or_default();
@@ -151,8 +151,8 @@ pub fn add_curve_metrics(study: &Study, refs: &RefData, runs: &mut [RunResult]) 
             }
         }
         for d in &study.spec.delay {
-            if study.spec.curve.iter().any(|c| c.name == d.curve && c.applies_to(&run.coords)) {
-                let v = delay_metric(d, study, refs, run);
+            if let Some(c) = study.spec.curve.iter().find(|c| c.name == d.curve && c.applies_to(&run.coords)) {
+                let v = delay_metric(d, c, refs, run);
                 run.measured.metrics.insert(d.name.clone(), v);
             }
         }

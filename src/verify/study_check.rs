@@ -3,7 +3,7 @@
 //! file and the field (`profile.quick.sweep[0].values`).
 
 use super::analysis::AnalysisKind;
-use super::study::{Axis, StudyFile, TIMES_ONE, TIMES_REFERENCE};
+use super::study::{Axis, CurveReference, StudyFile, TIMES_ONE, TIMES_REFERENCE};
 use crate::case::overrides::parse_assignment;
 use crate::error::{Result, SphError};
 
@@ -11,6 +11,11 @@ use crate::error::{Result, SphError};
 const PROFILES: [&str; 3] = ["quick", "standard", "paper"];
 /// Suffixes of the metrics a `[[curve]]` yields.
 pub const CURVE_NORMS: [&str; 3] = ["l1", "l2", "linf"];
+
+/// The metric names a curve yields, in `CURVE_NORMS` order (`NAME_l1`, `NAME_l2`, `NAME_linf`).
+pub fn curve_norm_names(c: &CurveReference) -> [String; 3] {
+    CURVE_NORMS.map(|n| format!("{}_{n}", c.name))
+}
 
 /// A name usable as a folder or file name part.
 pub fn is_plain_name(s: &str) -> bool {
@@ -33,7 +38,7 @@ fn check_sets(sets: &[String], file: &str, field: &str) -> Result<()> {
 pub fn known_metrics(spec: &StudyFile) -> Vec<String> {
     let mut v = spec.study.metrics.clone();
     for c in &spec.curve {
-        v.extend(CURVE_NORMS.iter().map(|n| format!("{}_{n}", c.name)));
+        v.extend(curve_norm_names(c));
     }
     v.extend(spec.delay.iter().map(|d| d.name.clone()));
     v
@@ -239,8 +244,7 @@ fn check_references(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<
 fn check_delays(spec: &StudyFile, file: &str) -> Result<()> {
     for (k, d) in spec.delay.iter().enumerate() {
         let field = format!("delay[{k}]");
-        let norm = |c: &super::study::CurveReference| CURVE_NORMS.iter().any(|n| d.name == format!("{}_{n}", c.name));
-        let taken = spec.study.metrics.contains(&d.name) || spec.curve.iter().any(norm) || spec.delay[..k].iter().any(|o| o.name == d.name);
+        let taken = spec.study.metrics.contains(&d.name) || spec.curve.iter().any(|c| curve_norm_names(c).contains(&d.name)) || spec.delay[..k].iter().any(|o| o.name == d.name);
         if !is_plain_name(&d.name) || taken {
             return Err(err(file, format!("{field}.name"), "a new name of letters, digits, _ and -, not a metric's, a curve norm's or another delay's"));
         }
