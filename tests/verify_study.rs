@@ -256,3 +256,60 @@ fn a_bad_override_fails_at_planning_naming_the_study_and_run() {
     );
     assert_eq!(e.exit_code(), 2);
 }
+
+#[test]
+fn skip_leaves_out_runs_naming_axes_and_values() {
+    let dir = common::temp_dir("verify_skip");
+    let case = common::repo_path("verification/cases/still_water.toml");
+    let quick = "sweep = [{ key = \"numerics.dx\", values = [0.1, 0.125] }]";
+    let with_skip = |skip: &str| {
+        GOOD.replace("../cases/still_water.toml", case.to_str().unwrap()).replacen(
+            quick,
+            &format!(
+                "sweep = [{{ key = \"numerics.dx\", values = [0.1, 0.125] }}, {{ name = \"w\", variants = [{{ name = \"a\" }}, {{ name = \"b\" }}] }}]\nskip = {skip}"
+            ),
+            1,
+        )
+    };
+    let plan = |skip: &str| {
+        std::fs::write(dir.join("s.toml"), with_skip(skip)).unwrap();
+        let studies = load_studies(&dir)?;
+        plan_study(&studies[0], 0, Profile::Quick, &dir)
+    };
+    let names = |skip: &str| plan(skip).unwrap().into_iter().map(|r| r.name).collect::<Vec<_>>();
+    // a run is left out when it has one of the entry's values on every axis it names
+    assert_eq!(names("[{ \"numerics.dx\" = [0.125], w = [\"b\"] }]"), ["dx_0.1__w_a", "dx_0.1__w_b", "dx_0.125__w_a"]);
+    assert_eq!(names("[{ w = [\"a\"] }, { \"numerics.dx\" = [0.1] }]"), ["dx_0.125__w_b"]);
+    assert_eq!(names("[]").len(), 4);
+    let parse_err = |skip: &str| parse_study(&with_skip(skip), "study.toml").expect_err(skip);
+    assert_names(&parse_err("[{}]"), "profile.quick.skip[0]", "names no axis");
+    assert_names(&parse_err("[{ h = [1.0] }]"), "profile.quick.skip[0].h", "not an axis");
+    assert_names(&parse_err("[{ w = [] }]"), "profile.quick.skip[0].w", "no value");
+    assert_names(&parse_err("[{ \"numerics.dx\" = [0.2] }]"), "profile.quick.skip[0].numerics.dx[0]", "not on the axis");
+    assert_names(&parse_err("[{ \"numerics.dx\" = [\"0.1\"] }]"), "skip[0].numerics.dx[0]", "0.1, 0.125");
+    assert_names(&parse_err("[{ w = [1.0] }]"), "profile.quick.skip[0].w[0]", "a, b");
+    let e = plan("[{ \"numerics.dx\" = [0.1, 0.125] }]").expect_err("every run left out");
+    assert!(e.to_string().contains("profile.quick.skip") && e.to_string().contains("every run"), "{e}");
+    assert_eq!(e.exit_code(), 2);
+}
+
+#[test]
+fn ripples_name_a_series_a_start_and_a_new_metric() {
+    let study = |ripple: &str| format!("{GOOD}[[ripple]]\n{ripple}");
+    let spec = parse_study(&study("name = \"jitter\"\nmetric = \"relative_error\"\nafter = 0.3\n"), "study.toml").unwrap();
+    assert_eq!((spec.ripple[0].metric.as_str(), spec.ripple[0].after), ("relative_error", 0.3));
+    assert!(twophase_sph::verify::study_check::known_metrics(&spec).contains(&"jitter".to_string()));
+    assert_eq!(parse_study(&study("name = \"j\"\nmetric = \"relative_error\"\n"), "study.toml").unwrap().ripple[0].after, 0.0, "after defaults to 0");
+    let e = parse_study(&study("name = \"j\"\nmetric = \"finished\"\n"), "study.toml").expect_err("a metric, not a series");
+    assert_names(&e, "ripple[0].metric", "not a time series");
+    for after in ["-0.1", "nan", "inf"] {
+        let e = parse_study(&study(&format!("name = \"j\"\nmetric = \"relative_error\"\nafter = {after}\n")), "study.toml").expect_err("bad start");
+        assert_names(&e, "ripple[0].after", "≥ 0");
+    }
+    for taken in ["mean_error_26", "a b"] {
+        let e = parse_study(&study(&format!("name = \"{taken}\"\nmetric = \"relative_error\"\n")), "study.toml").expect_err("name taken");
+        assert_names(&e, "ripple[0].name", "new name");
+    }
+    let twice = study("name = \"j\"\nmetric = \"relative_error\"\n[[ripple]]\nname = \"j\"\nmetric = \"relative_error\"\n");
+    assert_names(&parse_study(&twice, "study.toml").expect_err("twice"), "ripple[1].name", "new name");
+}

@@ -1,7 +1,7 @@
 //! Metrics over particle states and time series: plain functions, unit-tested on
 //! hand-made data. `hydrostatic` (eq. 26 and Table 2's relative error), `curve`
 //! (L1/L2/L∞ against a reference curve), `delay` (how late a series follows one),
-//! `convergence` (observed order).
+//! `ripple` (its frame-to-frame jitter), `convergence` (observed order).
 
 pub mod convergence;
 pub mod grid_convergence;
@@ -11,5 +11,6 @@ pub mod colour;
 pub mod colour_contour;
 pub mod curve;
 pub mod delay;
+pub mod ripple;
 pub mod hydrostatic;
 pub mod wall_load;

@@ -1,12 +1,12 @@
 //! Comparing runs with references and bounds: the reference value of a metric for
 //! a run (the row of a reference table matching the run's parameter, at the stated
 //! time), the L1/L2/L∞ norms of a time series against a reference curve and its
-//! delays behind it, each bound's verdict, the observed order along a resolution
+//! delays behind it, a series' ripple, each bound's verdict, the observed order along a resolution
 //! axis (ours and the reference table's own), and the `summary.json` rows.
 
 use super::reference::{read_table, RefTable};
 use super::result::RunResult;
-use super::study::{Bound, CurveReference, DelayReference, PointReference, Study, TIMES_ONE, TIMES_REFERENCE};
+use super::study::{Bound, CurveReference, DelayReference, PointReference, Ripple, Study, TIMES_ONE, TIMES_REFERENCE};
 use super::study_check::{curve_norm_names, known_metrics};
 use super::summary::{solver_text, SummaryRow};
 use super::Profile;
@@ -15,6 +15,7 @@ use crate::metrics::convergence::{observed_order, ObservedOrder};
 use crate::metrics::grid_convergence::{grid_convergence, levels, GridConvergence, Level};
 use crate::metrics::curve::curve_norms;
 use crate::metrics::delay::{delay, DelayInput};
+use crate::metrics::ripple::ripple;
 use crate::report::format::sig_trim;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -139,7 +140,13 @@ pub fn delay_metric(d: &DelayReference, c: &CurveReference, refs: &RefData, run:
     delay(input, d.at, d.relative).unwrap_or(f64::NAN)
 }
 
-/// Add the curve norms and delays to each run's metrics.
+/// A ripple's value for a run, in its series' unit (NaN without enough frames).
+pub fn ripple_metric(r: &Ripple, run: &RunResult) -> f64 {
+    let ys = run.measured.series.columns.get(&r.metric).map_or(&[][..], Vec::as_slice);
+    ripple(&run.measured.series.t, ys, r.after).unwrap_or(f64::NAN)
+}
+
+/// Add the curve norms, delays and ripples to each run's metrics.
 pub fn add_curve_metrics(study: &Study, refs: &RefData, runs: &mut [RunResult]) {
     for run in runs.iter_mut() {
         for c in &study.spec.curve {
@@ -156,6 +163,10 @@ pub fn add_curve_metrics(study: &Study, refs: &RefData, runs: &mut [RunResult]) 
                 run.measured.metrics.insert(d.name.clone(), v);
             }
         }
+        for r in &study.spec.ripple {
+            let v = ripple_metric(r, run);
+            run.measured.metrics.insert(r.name.clone(), v);
+        }
     }
 }
 
@@ -167,6 +178,9 @@ pub fn unit_of(study: &Study, metric: &str) -> String {
     }
     if study.spec.delay.iter().any(|d| d.name == metric) {
         return "s".into();
+    }
+    if let Some(r) = study.spec.ripple.iter().find(|r| r.name == metric) {
+        return kind.unit_of(&r.metric).unwrap_or("-").to_string();
     }
     study
         .spec

@@ -1,8 +1,8 @@
 //! Expanding a study into runs: the base case with the study's, the profile's and
 //! one value of each sweep axis's overrides (the Cartesian product of the axes, the
-//! first axis outermost). Each run's folder is named from its sweep overrides
-//! (`dx_0.05`, `dx_0.03__chi_0.01`, `wall_adami`) under
-//! `OUT/STUDY/runs/PROFILE/`. Every run's case is loaded and validated here, so a
+//! first axis outermost, less the runs the profile's `skip` leaves out). Each run's
+//! folder is named from its sweep overrides (`dx_0.05`, `dx_0.03__chi_0.01`,
+//! `wall_adami`) under `OUT/STUDY/runs/PROFILE/`. Every run's case is loaded and validated here, so a
 //! bad override fails before anything runs.
 
 use super::study::{Axis, Coord, Study};
@@ -42,53 +42,6 @@ fn sanitize(s: &str) -> String {
         .collect()
 }
 
-/// One axis' points: (coordinate, overrides).
-fn axis_points(a: &Axis) -> Vec<(Coord, Vec<String>)> {
-    if let (Some(key), Some(values)) = (&a.key, &a.values) {
-        return values
-            .iter()
-            .enumerate()
-            .map(|(k, v)| {
-                let mut sets = vec![format!("{key}={v}")];
-                for (ckey, cvals) in a.with.iter().flatten() {
-                    if let Some(cv) = cvals.get(k) {
-                        sets.push(format!("{ckey}={cv}"));
-                    }
-                }
-                let (label, value) = match v {
-                    toml::Value::String(s) => (s.clone(), None),
-                    toml::Value::Float(f) => (v.to_string(), Some(*f)),
-                    toml::Value::Integer(i) => (v.to_string(), Some(*i as f64)),
-                    other => (other.to_string(), None),
-                };
-                (
-                    Coord {
-                        axis: key.clone(),
-                        label,
-                        value,
-                    },
-                    sets,
-                )
-            })
-            .collect();
-    }
-    let name = a.name.clone().unwrap_or_default();
-    a.variants
-        .iter()
-        .flatten()
-        .map(|v| {
-            (
-                Coord {
-                    axis: name.clone(),
-                    label: v.name.clone(),
-                    value: None,
-                },
-                v.set.clone(),
-            )
-        })
-        .collect()
-}
-
 /// The short name of each axis: its key's last component, or the whole key
 /// (dots as '-') when two axes share a last component.
 fn short_names(axes: &[Axis]) -> Vec<String> {
@@ -109,7 +62,7 @@ fn short_names(axes: &[Axis]) -> Vec<String> {
 fn product(axes: &[Axis]) -> Vec<(Vec<Coord>, Vec<String>)> {
     let mut acc: Vec<(Vec<Coord>, Vec<String>)> = vec![(Vec::new(), Vec::new())];
     for a in axes {
-        let pts = axis_points(a);
+        let pts = a.points();
         acc = acc
             .into_iter()
             .flat_map(|(c, s)| {
@@ -132,7 +85,7 @@ pub fn plan_study(study: &Study, index: usize, profile: Profile, out: &Path) -> 
     let short = short_names(&spec.sweep);
     let root = runs_dir(out, study.name(), profile);
     let mut runs: Vec<RunPlan> = Vec::new();
-    for (coords, axis_sets) in product(&spec.sweep) {
+    for (coords, axis_sets) in product(&spec.sweep).into_iter().filter(|(c, _)| !spec.skips(c)) {
         let name = if coords.is_empty() {
             BASE_NAME.to_string()
         } else {
@@ -168,6 +121,13 @@ pub fn plan_study(study: &Study, index: usize, profile: Profile, out: &Path) -> 
             coords,
             case,
         });
+    }
+    if runs.is_empty() && !spec.skip.is_empty() {
+        return Err(SphError::input(
+            study.file_label(),
+            format!("profile.{}.skip", profile.name()),
+            "leaves out every run of the sweep",
+        ));
     }
     Ok(runs)
 }

@@ -16,6 +16,8 @@
 //! # a named-variant axis: { name = "wall", variants = [{ name = "adami", set = ["numerics.wall_model=adami"] }] }
 //! # companions that move with a key axis's values (one per value; the axis stays numeric):
 //! # { key = "numerics.dx", values = [0.01, 0.005], with = { "numerics.h_factor" = [1.3, 1.838] } }
+//! # skip = [{ "numerics.dx" = [0.04], wall = ["adami"] }]   # runs of the product left out:
+//! #                                   # those with dx 0.04 and wall adami (every axis named)
 //!
 //! [[reference]]                        # a value per run, from reference_data/
 //! metric = "mean_error_26"
@@ -45,6 +47,11 @@
 //! curve = "table2"                     # a [[curve]]'s name: its series and reference
 //! at = 1.0                             # the reference's value at this time [s] ...
 //! relative = true                      # ... each series divided by its first value (default false)
+//!
+//! [[ripple]]                           # a series' jitter: rms of each frame's departure
+//! name = "error_ripple"                # from its neighbours' mean, in the series' unit
+//! metric = "relative_error"            # a time series of the analysis
+//! after = 0.3                          # only frames after this time [s] (default 0)
 //!
 //! [[bound]]                            # metric op value × times
 //! metric = "max_speed_end"
@@ -93,6 +100,8 @@ pub struct StudyFile {
     pub curve: Vec<CurveReference>,
     #[serde(default)]
     pub delay: Vec<DelayReference>,
+    #[serde(default)]
+    pub ripple: Vec<Ripple>,
     #[serde(default)]
     pub bound: Vec<Bound>,
     #[serde(default)]
@@ -152,6 +161,25 @@ pub struct ProfileSpec {
     pub set: Vec<String>,
     #[serde(default)]
     pub sweep: Vec<Axis>,
+    /// Runs of the product left out: each entry maps axes (key or variant-axis
+    /// name) to values; a run is left out when, on every axis an entry names, its
+    /// value is one of that entry's.
+    #[serde(default)]
+    pub skip: Vec<SkipEntry>,
+}
+
+/// One `skip` entry: axis → the values it leaves out (together with the other axes').
+pub type SkipEntry = std::collections::BTreeMap<String, Vec<toml::Value>>;
+
+impl ProfileSpec {
+    /// Whether a run at `coords` is left out by `skip`.
+    pub fn skips(&self, coords: &[Coord]) -> bool {
+        self.skip.iter().any(|entry| {
+            entry
+                .iter()
+                .all(|(axis, values)| coords.iter().any(|c| &c.axis == axis && values.iter().any(|v| c.matches(v))))
+        })
+    }
 }
 
 /// A sweep axis: either `key` + `values` (a case parameter) or `name` + `variants`.
@@ -169,6 +197,56 @@ pub struct Axis {
     /// Name of a variant axis (`wall`).
     pub name: Option<String>,
     pub variants: Option<Vec<Variant>>,
+}
+
+impl Axis {
+    /// The axis' points: (coordinate, overrides), in file order.
+    pub fn points(&self) -> Vec<(Coord, Vec<String>)> {
+        let a = self;
+        if let (Some(key), Some(values)) = (&a.key, &a.values) {
+            return values
+                .iter()
+                .enumerate()
+                .map(|(k, v)| {
+                    let mut sets = vec![format!("{key}={v}")];
+                    for (ckey, cvals) in a.with.iter().flatten() {
+                        if let Some(cv) = cvals.get(k) {
+                            sets.push(format!("{ckey}={cv}"));
+                        }
+                    }
+                    let (label, value) = match v {
+                        toml::Value::String(s) => (s.clone(), None),
+                        toml::Value::Float(f) => (v.to_string(), Some(*f)),
+                        toml::Value::Integer(i) => (v.to_string(), Some(*i as f64)),
+                        other => (other.to_string(), None),
+                    };
+                    (
+                        Coord {
+                            axis: key.clone(),
+                            label,
+                            value,
+                        },
+                        sets,
+                    )
+                })
+                .collect();
+        }
+        let name = a.name.clone().unwrap_or_default();
+        a.variants
+            .iter()
+            .flatten()
+            .map(|v| {
+                (
+                    Coord {
+                        axis: name.clone(),
+                        label: v.name.clone(),
+                        value: None,
+                    },
+                    v.set.clone(),
+                )
+            })
+            .collect()
+    }
 }
 
 /// A named set of overrides.
@@ -256,6 +334,19 @@ impl CurveReference {
             format!("{} (simulated time shifted by {:+} in {})", self.label, self.x_shift, self.x)
         }
     }
+}
+
+/// A series' frame-to-frame jitter (`metrics::ripple`): yields the metric `name`
+/// in the series' unit.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ripple {
+    pub name: String,
+    /// The analysis' time series (`rise_velocity`).
+    pub metric: String,
+    /// Only frames after this time [s] (default 0: all).
+    #[serde(default)]
+    pub after: f64,
 }
 
 /// How late a curve's series reaches its reference's value at one time
@@ -426,6 +517,19 @@ pub struct Coord {
     pub label: String,
     /// The value as a number, for numeric axes.
     pub value: Option<f64>,
+}
+
+impl Coord {
+    /// Whether a value as a study file writes it (a number, or a string naming a
+    /// variant or string value) is this coordinate.
+    pub fn matches(&self, v: &toml::Value) -> bool {
+        match v {
+            toml::Value::Float(f) => self.value == Some(*f),
+            toml::Value::Integer(i) => self.value == Some(*i as f64),
+            toml::Value::String(s) => self.value.is_none() && &self.label == s,
+            other => self.value.is_none() && self.label == other.to_string(),
+        }
+    }
 }
 
 /// A loaded, validated study (`study_load` reads it).

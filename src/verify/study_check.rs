@@ -3,7 +3,7 @@
 //! file and the field (`profile.quick.sweep[0].values`).
 
 use super::analysis::AnalysisKind;
-use super::study::{Axis, CurveReference, StudyFile, TIMES_ONE, TIMES_REFERENCE};
+use super::study::{Axis, CurveReference, ProfileSpec, StudyFile, TIMES_ONE, TIMES_REFERENCE};
 use crate::case::overrides::parse_assignment;
 use crate::error::{Result, SphError};
 
@@ -33,14 +33,15 @@ fn check_sets(sets: &[String], file: &str, field: &str) -> Result<()> {
     Ok(())
 }
 
-/// Metric names a study can tabulate or bound: its `metrics`, each curve's norms
-/// and each delay.
+/// Metric names a study can tabulate or bound: its `metrics`, each curve's norms,
+/// each delay and each ripple.
 pub fn known_metrics(spec: &StudyFile) -> Vec<String> {
     let mut v = spec.study.metrics.clone();
     for c in &spec.curve {
         v.extend(curve_norm_names(c));
     }
     v.extend(spec.delay.iter().map(|d| d.name.clone()));
+    v.extend(spec.ripple.iter().map(|r| r.name.clone()));
     v
 }
 
@@ -151,6 +152,34 @@ fn check_profiles(spec: &StudyFile, file: &str) -> Result<()> {
                 return Err(err(file, format!("{field}.sweep"), format!("more than {MAX_RUNS_PER_PROFILE} runs (the product of the axes' lengths)")));
             }
         }
+        check_skip(p, file, &format!("{field}.skip"))?;
+    }
+    Ok(())
+}
+
+/// Each `skip` entry names axes of its profile, and values on them.
+fn check_skip(p: &ProfileSpec, file: &str, field: &str) -> Result<()> {
+    for (k, entry) in p.skip.iter().enumerate() {
+        let field = format!("{field}[{k}]");
+        if entry.is_empty() {
+            return Err(err(file, field, "names no axis"));
+        }
+        for (axis, values) in entry {
+            let Some(a) = p.sweep.iter().find(|a| axis_id(a) == axis) else {
+                let axes: Vec<&str> = p.sweep.iter().map(axis_id).collect();
+                return Err(err(file, format!("{field}.{axis}"), format!("not an axis of this profile (axes: {})", axes.join(", "))));
+            };
+            if values.is_empty() {
+                return Err(err(file, format!("{field}.{axis}"), "lists no value"));
+            }
+            let points = a.points();
+            for (j, v) in values.iter().enumerate() {
+                if !points.iter().any(|(c, _)| c.matches(v)) {
+                    let on: Vec<&str> = points.iter().map(|(c, _)| c.label.as_str()).collect();
+                    return Err(err(file, format!("{field}.{axis}[{j}]"), format!("`{v}` is not on the axis (values: {})", on.join(", "))));
+                }
+            }
+        }
     }
     Ok(())
 }
@@ -254,6 +283,29 @@ fn check_delays(spec: &StudyFile, file: &str) -> Result<()> {
         }
         if !(d.at.is_finite() && d.at > 0.0) {
             return Err(err(file, format!("{field}.at"), "a time > 0 [s] on the run's time axis"));
+        }
+    }
+    Ok(())
+}
+
+fn check_ripples(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<()> {
+    let series: Vec<&str> = kind.series().iter().map(|m| m.name).collect();
+    for (k, r) in spec.ripple.iter().enumerate() {
+        let field = format!("ripple[{k}]");
+        let earlier = spec.ripple[..k].iter().any(|o| o.name == r.name);
+        let taken = earlier || known_metrics(&StudyFile { ripple: Vec::new(), ..spec.clone() }).contains(&r.name);
+        if !is_plain_name(&r.name) || taken {
+            return Err(err(file, format!("{field}.name"), "a new name of letters, digits, _ and -, not a metric's, a curve norm's, a delay's or another ripple's"));
+        }
+        if !series.contains(&r.metric.as_str()) {
+            return Err(err(
+                file,
+                format!("{field}.metric"),
+                format!("`{}` is not a time series of analysis {kind:?} (known: {})", r.metric, series.join(", ")),
+            ));
+        }
+        if !(r.after.is_finite() && r.after >= 0.0) {
+            return Err(err(file, format!("{field}.after"), "a time ≥ 0 [s]"));
         }
     }
     Ok(())
@@ -410,6 +462,7 @@ pub fn validate(spec: &StudyFile, file: &str) -> Result<()> {
     check_metric_names(spec, s.analysis, file)?;
     check_references(spec, s.analysis, file)?;
     check_delays(spec, file)?;
+    check_ripples(spec, s.analysis, file)?;
     check_bounds(spec, s.analysis, file)?;
     check_plots(spec, s.analysis, file)
 }

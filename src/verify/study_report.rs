@@ -87,6 +87,14 @@ fn delay_about(spec: &super::study::StudyFile, d: &super::study::DelayReference)
     )
 }
 
+/// What a ripple metric measures, for the results page's metric list.
+fn ripple_about(r: &super::study::Ripple) -> String {
+    format!(
+        "frame-to-frame jitter of `{}`: the rms over the frames after t = {} s of each frame's departure from the mean of its two neighbours (half the second difference), in the series' unit; it depends on the frame interval (`time.output_interval`)",
+        r.metric, r.after
+    )
+}
+
 fn results_csv(c: &Ctx) -> Table {
     let metrics = known_metrics(&c.study.spec);
     let first = c.runs.first();
@@ -250,7 +258,7 @@ fn write_results(c: &Ctx, orders: &[OrderFit]) -> Result<Vec<(String, String)>> 
     }
     let _ = writeln!(md, "## Metrics\n");
     for m in known_metrics(spec) {
-        let delay = spec.delay.iter().find(|d| d.name == m).map(|d| delay_about(spec, d));
+        let delay = spec.delay.iter().find(|d| d.name == m).map(|d| delay_about(spec, d)).or_else(|| spec.ripple.iter().find(|r| r.name == m).map(ripple_about));
         let about = kind.metrics().iter().find(|x| x.name == m).map(|x| x.about.to_string()).or(delay).unwrap_or_else(
             || {
                 spec.curve.iter().find(|k| m.starts_with(&format!("{}_", k.name))).map_or(String::new(), |k| {
