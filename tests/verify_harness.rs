@@ -226,6 +226,16 @@ fn a_profile_takes_over_another_reports_identical_runs_and_plans_its_cost() {
     let alone = plan(&options(&root, "alone")).unwrap();
     assert!(alone.contains("0 done, 0 importable, 0 with a checkpoint, 4 to run"), "{alone}");
     assert!(alone.contains("| tiny | dx_0.125__cfl_low | 64 | 0.1 |"), "{alone}");
+    // `--runs`: those runs only, with the same estimate, printed and not written
+    let mut one = options(&root, "one");
+    one.runs = vec!["tiny/dx_0.125__cfl_low".into()];
+    let page = plan(&one).unwrap();
+    assert!(page.contains("**1 runs**: 0 done, 0 importable, 0 with a checkpoint, 1 to run"), "{page}");
+    let row = |p: &str| p.lines().find(|l| l.starts_with("| tiny | dx_0.125__cfl_low |")).map(str::to_string);
+    assert_eq!(row(&page), row(&alone), "the run's row as in the whole plan");
+    assert!(!root.join("one/plan_quick.md").exists(), "a plan of some runs is not written");
+    one.runs = vec!["tiny/nothing".into()];
+    assert!(plan(&one).unwrap_err().to_string().contains("--runs: no run `tiny/nothing`"));
 
     // a report of the finished runs only: one run of four removed, nothing run
     let full = options(&root, "quick");

@@ -6,7 +6,7 @@
 //!        [--shard I/N] [--threads N] [--rerun] [--drop-frames] [--reuse-from DIR]
 //!        [--runs [STUDY/]RUN,...] [--finished-only] [--quiet]
 //! verify merge DIR... --out DIR
-//! verify plan [--profile P] [--only STUDY,...] [--out DIR] [--reuse-from DIR]
+//! verify plan [--profile P] [--only STUDY,...] [--runs [STUDY/]RUN,...] [--out DIR] [--reuse-from DIR]
 //! verify quotes [DOC...] [--out DIR]
 //! ```
 //!
@@ -56,6 +56,10 @@ struct PlanArgs {
     /// Plan only these studies (comma-separated names).
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
+    /// Plan only these runs (`RUN` or `STUDY/RUN`); the page is printed, not
+    /// written, so that the profile's plan file keeps every run.
+    #[arg(long, value_delimiter = ',', value_name = "[STUDY/]RUN")]
+    runs: Vec<String>,
     /// Report folders whose finished runs of the same case would be taken over.
     #[arg(long)]
     reuse_from: Vec<PathBuf>,
@@ -213,6 +217,7 @@ fn main_inner(cli: Cli) -> Result<bool, SphError> {
             let opts = Options {
                 profile: pa.profile,
                 only: pa.only,
+                runs: pa.runs,
                 reuse_from: pa.reuse_from,
                 ..options(&pa.common, command)
             };

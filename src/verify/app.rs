@@ -156,21 +156,31 @@ pub fn run(opts: &Options) -> Result<Outcome> {
 }
 
 /// The profile's plan (`verify plan`): each run's estimated cost and standing,
-/// written to `OUT/plan_PROFILE.md`; returns the page.
+/// written to `OUT/plan_PROFILE.md` (with `--runs`, those runs only, not
+/// written); returns the page.
 pub fn plan(opts: &Options) -> Result<String> {
     let (studies, _refs, plans) = prepare(opts)?;
-    let mut costs = Vec::with_capacity(plans.len());
-    for p in &plans {
-        costs.push(super::cost::run_cost(p, &studies[p.study], opts.profile, &opts.reuse_from)?);
-    }
+    // rates from every study selected, so that `--runs` estimates as the whole plan does
     let dirs: Vec<&Path> = std::iter::once(opts.out.as_path()).chain(opts.reuse_from.iter().map(|d| d.as_path())).collect();
     let rates: std::collections::HashMap<String, Option<f64>> =
         studies.iter().map(|s| (s.name().to_string(), super::cost::study_rate(s.name(), &dirs))).collect();
     let known: Vec<f64> = rates.values().flatten().copied().collect();
     let global = (!known.is_empty()).then(|| known.iter().sum::<f64>() / known.len() as f64);
+    let (studies, plans) = if opts.runs.is_empty() {
+        (studies, plans)
+    } else {
+        let (s, p, _) = runs_subset(studies, plans, opts)?;
+        (s, p)
+    };
+    let mut costs = Vec::with_capacity(plans.len());
+    for p in &plans {
+        costs.push(super::cost::run_cost(p, &studies[p.study], opts.profile, &opts.reuse_from)?);
+    }
     let page = super::cost::render(opts.profile, &costs, &|s: &str| rates.get(s).copied().flatten(), global);
-    std::fs::create_dir_all(&opts.out).map_err(|e| SphError::io(&opts.out, e))?;
-    write_atomic(&opts.out.join(format!("plan_{}.md", opts.profile.name())), page.as_bytes())?;
+    if opts.runs.is_empty() {
+        std::fs::create_dir_all(&opts.out).map_err(|e| SphError::io(&opts.out, e))?;
+        write_atomic(&opts.out.join(format!("plan_{}.md", opts.profile.name())), page.as_bytes())?;
+    }
     Ok(page)
 }
 

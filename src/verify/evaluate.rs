@@ -1,8 +1,9 @@
 //! Comparing runs with references and bounds: the reference value of a metric for
 //! a run (the row of a reference table matching the run's parameter, at the stated
 //! time), the L1/L2/L∞ norms of a time series against a reference curve and its
-//! delays behind it, a series' ripple, each bound's verdict, the observed order along a resolution
-//! axis (ours and the reference table's own), and the `summary.json` rows.
+//! delays behind it, a series' ripple, each bound's verdict, the observed order
+//! along a resolution axis (ours and the reference table's own), and the
+//! `summary.json` rows.
 
 use super::reference::{read_table, RefTable};
 use super::result::RunResult;

@@ -2,8 +2,8 @@
 //! one value of each sweep axis's overrides (the Cartesian product of the axes, the
 //! first axis outermost, less the runs the profile's `skip` leaves out). Each run's
 //! folder is named from its sweep overrides (`dx_0.05`, `dx_0.03__chi_0.01`,
-//! `wall_adami`) under `OUT/STUDY/runs/PROFILE/`. Every run's case is loaded and validated here, so a
-//! bad override fails before anything runs.
+//! `wall_adami`) under `OUT/STUDY/runs/PROFILE/`. Every run's case is loaded and
+//! validated here, so a bad override fails before anything runs.
 
 use super::study::{Axis, Coord, Study};
 use super::study_check::axis_id;

@@ -202,14 +202,13 @@ pub struct Axis {
 impl Axis {
     /// The axis' points: (coordinate, overrides), in file order.
     pub fn points(&self) -> Vec<(Coord, Vec<String>)> {
-        let a = self;
-        if let (Some(key), Some(values)) = (&a.key, &a.values) {
+        if let (Some(key), Some(values)) = (&self.key, &self.values) {
             return values
                 .iter()
                 .enumerate()
                 .map(|(k, v)| {
                     let mut sets = vec![format!("{key}={v}")];
-                    for (ckey, cvals) in a.with.iter().flatten() {
+                    for (ckey, cvals) in self.with.iter().flatten() {
                         if let Some(cv) = cvals.get(k) {
                             sets.push(format!("{ckey}={cv}"));
                         }
@@ -231,8 +230,8 @@ impl Axis {
                 })
                 .collect();
         }
-        let name = a.name.clone().unwrap_or_default();
-        a.variants
+        let name = self.name.clone().unwrap_or_default();
+        self.variants
             .iter()
             .flatten()
             .map(|v| {
