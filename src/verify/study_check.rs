@@ -36,12 +36,18 @@ fn check_sets(sets: &[String], file: &str, field: &str) -> Result<()> {
 /// Metric names a study can tabulate or bound: its `metrics`, each curve's norms,
 /// each delay and each ripple.
 pub fn known_metrics(spec: &StudyFile) -> Vec<String> {
+    let mut v = metrics_but_ripples(spec);
+    v.extend(spec.ripple.iter().map(|r| r.name.clone()));
+    v
+}
+
+/// The `metrics`, curve norms and delays (the names a ripple must not take).
+fn metrics_but_ripples(spec: &StudyFile) -> Vec<String> {
     let mut v = spec.study.metrics.clone();
     for c in &spec.curve {
         v.extend(curve_norm_names(c));
     }
     v.extend(spec.delay.iter().map(|d| d.name.clone()));
-    v.extend(spec.ripple.iter().map(|r| r.name.clone()));
     v
 }
 
@@ -290,10 +296,10 @@ fn check_delays(spec: &StudyFile, file: &str) -> Result<()> {
 
 fn check_ripples(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<()> {
     let series: Vec<&str> = kind.series().iter().map(|m| m.name).collect();
+    let others = metrics_but_ripples(spec);
     for (k, r) in spec.ripple.iter().enumerate() {
         let field = format!("ripple[{k}]");
-        let earlier = spec.ripple[..k].iter().any(|o| o.name == r.name);
-        let taken = earlier || known_metrics(&StudyFile { ripple: Vec::new(), ..spec.clone() }).contains(&r.name);
+        let taken = others.contains(&r.name) || spec.ripple[..k].iter().any(|o| o.name == r.name);
         if !is_plain_name(&r.name) || taken {
             return Err(err(file, format!("{field}.name"), "a new name of letters, digits, _ and -, not a metric's, a curve norm's, a delay's or another ripple's"));
         }
