@@ -235,16 +235,9 @@ fn check_references(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<
             return Err(err(file, format!("{field}.at_time"), "a time > 0 [s]"));
         }
     }
-    let series: Vec<&str> = kind.series().iter().map(|m| m.name).collect();
     for (k, c) in spec.curve.iter().enumerate() {
         let field = format!("curve[{k}]");
-        if !series.contains(&c.metric.as_str()) {
-            return Err(err(
-                file,
-                format!("{field}.metric"),
-                format!("`{}` is not a time series of analysis {kind:?} (known: {})", c.metric, series.join(", ")),
-            ));
-        }
+        check_series(&c.metric, kind, file, &format!("{field}.metric"))?;
         if !is_plain_name(&c.name) || spec.study.metrics.iter().any(|m| m.starts_with(&c.name)) || spec.curve[..k].iter().any(|o| o.name == c.name) {
             return Err(err(
                 file,
@@ -276,6 +269,15 @@ fn check_references(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<
     Ok(())
 }
 
+/// `metric` is a time series of the analysis (what a curve or a ripple reads).
+fn check_series(metric: &str, kind: AnalysisKind, file: &str, field: &str) -> Result<()> {
+    let series: Vec<&str> = kind.series().iter().map(|m| m.name).collect();
+    if !series.contains(&metric) {
+        return Err(err(file, field, format!("`{metric}` is not a time series of analysis {kind:?} (known: {})", series.join(", "))));
+    }
+    Ok(())
+}
+
 fn check_delays(spec: &StudyFile, file: &str) -> Result<()> {
     for (k, d) in spec.delay.iter().enumerate() {
         let field = format!("delay[{k}]");
@@ -295,7 +297,6 @@ fn check_delays(spec: &StudyFile, file: &str) -> Result<()> {
 }
 
 fn check_ripples(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<()> {
-    let series: Vec<&str> = kind.series().iter().map(|m| m.name).collect();
     let others = metrics_but_ripples(spec);
     for (k, r) in spec.ripple.iter().enumerate() {
         let field = format!("ripple[{k}]");
@@ -303,13 +304,7 @@ fn check_ripples(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<()>
         if !is_plain_name(&r.name) || taken {
             return Err(err(file, format!("{field}.name"), "a new name of letters, digits, _ and -, not a metric's, a curve norm's, a delay's or another ripple's"));
         }
-        if !series.contains(&r.metric.as_str()) {
-            return Err(err(
-                file,
-                format!("{field}.metric"),
-                format!("`{}` is not a time series of analysis {kind:?} (known: {})", r.metric, series.join(", ")),
-            ));
-        }
+        check_series(&r.metric, kind, file, &format!("{field}.metric"))?;
         if !(r.after.is_finite() && r.after >= 0.0) {
             return Err(err(file, format!("{field}.after"), "a time ≥ 0 [s]"));
         }

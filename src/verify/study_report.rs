@@ -258,8 +258,8 @@ fn write_results(c: &Ctx, orders: &[OrderFit]) -> Result<Vec<(String, String)>> 
     }
     let _ = writeln!(md, "## Metrics\n");
     for m in known_metrics(spec) {
-        let delay = spec.delay.iter().find(|d| d.name == m).map(|d| delay_about(spec, d)).or_else(|| spec.ripple.iter().find(|r| r.name == m).map(ripple_about));
-        let about = kind.metrics().iter().find(|x| x.name == m).map(|x| x.about.to_string()).or(delay).unwrap_or_else(
+        let derived = spec.delay.iter().find(|d| d.name == m).map(|d| delay_about(spec, d)).or_else(|| spec.ripple.iter().find(|r| r.name == m).map(ripple_about));
+        let about = kind.metrics().iter().find(|x| x.name == m).map(|x| x.about.to_string()).or(derived).unwrap_or_else(
             || {
                 spec.curve.iter().find(|k| m.starts_with(&format!("{}_", k.name))).map_or(String::new(), |k| {
                     format!(
