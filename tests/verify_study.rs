@@ -313,3 +313,62 @@ fn ripples_name_a_series_a_start_and_a_new_metric() {
     let twice = study("name = \"j\"\nmetric = \"relative_error\"\n[[ripple]]\nname = \"j\"\nmetric = \"relative_error\"\n");
     assert_names(&parse_study(&twice, "study.toml").expect_err("twice"), "ripple[1].name", "new name");
 }
+
+#[test]
+fn include_puts_shared_blocks_first_and_names_the_file_at_fault() {
+    let dir = common::temp_dir("verify_include");
+    std::fs::create_dir_all(dir.join("shared")).unwrap();
+    let case = common::repo_path("verification/cases/still_water.toml");
+    let with_include = |inc: &str| {
+        GOOD.replace("../cases/still_water.toml", case.to_str().unwrap())
+            .replacen("metrics = [", &format!("include = {inc}\nmetrics = ["), 1)
+    };
+    let shared_bound = "[[bound]]\nmetric = \"finished\"\nop = \"==\"\nvalue = 1.0\n";
+    let load = |inc: &str, shared: &str| {
+        std::fs::write(dir.join("shared/blocks.toml"), shared).unwrap();
+        std::fs::write(dir.join("s.toml"), with_include(inc)).unwrap();
+        twophase_sph::verify::study_load::load_study(&dir.join("s.toml"))
+    };
+    let s = load("[\"shared/blocks.toml\"]", shared_bound).unwrap();
+    let bounds: Vec<&str> = s.spec.bound.iter().map(|b| b.metric.as_str()).collect();
+    assert_eq!(bounds, ["finished", "max_speed_end"], "the included bound comes before the study's own");
+    assert_eq!(s.spec.reference.len(), 1, "kinds the included file lacks are the study's alone");
+    // two includes of the same file: its blocks twice, in order
+    assert_eq!(load("[\"shared/blocks.toml\", \"shared/blocks.toml\"]", shared_bound).unwrap().spec.bound.len(), 3);
+    let msg = |inc: &str, shared: &str| load(inc, shared).expect_err(inc).to_string();
+    // an included file holds blocks only; its field errors name it
+    let m = msg("[\"shared/blocks.toml\"]", "[study]\nname = \"x\"\n");
+    assert!(m.contains("blocks.toml: ") && m.contains("unknown field `study`"), "{m}");
+    let m = msg("[\"shared/blocks.toml\"]", "[[bound]]\nmetric = \"finished\"\nop = \"=\"\nvalue = 1.0\n");
+    assert!(m.contains("blocks.toml: bound[0].op"), "{m}");
+    let m = msg("[\"shared/blocks.toml\"]", "[[bound\n");
+    assert!(m.contains("blocks.toml: (syntax)"), "{m}");
+    // a missing or empty path names the study's field
+    let m = msg("[\"shared/none.toml\"]", shared_bound);
+    assert!(m.contains("s.toml: study.include[0]: ") && m.contains("none.toml"), "{m}");
+    let m = msg("[\"shared/blocks.toml\", \"\"]", shared_bound);
+    assert!(m.contains("s.toml: study.include[1]: ") && m.contains("empty path"), "{m}");
+    // validation of the merged study names the study and its includes
+    let m = msg("[\"shared/blocks.toml\"]", "[[bound]]\nmetric = \"no_such_metric\"\nop = \"<\"\nvalue = 1.0\n");
+    assert!(m.contains("s.toml (with shared/blocks.toml, whose blocks come first): bound[0].metric"), "{m}");
+    // text alone has no folder to read includes from
+    assert_names(
+        &parse_study(&with_include("[\"shared/blocks.toml\"]"), "study.toml").unwrap_err(),
+        "study.include",
+        "relative to the study file",
+    );
+}
+
+#[test]
+fn the_hysing_studies_share_their_benchmark_blocks() {
+    let studies = load_studies(&common::repo_path("verification/studies")).unwrap();
+    let get = |name: &str| &studies.iter().find(|s| s.name() == name).unwrap().spec;
+    let bubble = get("hysing_bubble");
+    let refs: Vec<&str> = bubble.reference.iter().map(|r| r.metric.as_str()).collect();
+    assert_eq!(refs, ["rise_velocity_max", "centroid_z_end", "circularity_contour_min", "circularity_min"]);
+    for name in ["hysing_bubble", "hysing_smoothing_length", "hysing_sound_speed"] {
+        let s = get(name);
+        assert_eq!((s.curve.len(), s.delay.len(), s.ripple.len(), s.bound.len()), (4, 2, 1, 3), "{name}");
+        assert_eq!(s.curve, bubble.curve, "{name}: the same curves as hysing_bubble");
+    }
+}

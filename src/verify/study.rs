@@ -9,6 +9,9 @@
 //! set = ["time.output_interval=0.1"]   # --set overrides for every run
 //! metrics = ["finished", "mean_error_26", "max_speed_end"]
 //! headline = "mean_error_26"           # front page: its value per scheme (default: convergence.metric)
+//! # include = ["shared/tank.toml"]     # files of [[reference]], [[curve]], [[delay]], [[ripple]],
+//! #                                   # [[bound]] and [[plot]] blocks only, relative to this
+//! #                                   # file; theirs come first (numbered first in errors)
 //!
 //! [profile.quick]                      # quick, standard and paper are all required
 //! set = ["time.end=0.5"]
@@ -110,6 +113,52 @@ pub struct StudyFile {
     pub plot: Vec<PlotSpec>,
 }
 
+/// A file named in `study.include`: blocks several studies share, and nothing else.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SharedBlocks {
+    #[serde(default)]
+    pub reference: Vec<PointReference>,
+    #[serde(default)]
+    pub curve: Vec<CurveReference>,
+    #[serde(default)]
+    pub delay: Vec<DelayReference>,
+    #[serde(default)]
+    pub ripple: Vec<Ripple>,
+    #[serde(default)]
+    pub bound: Vec<Bound>,
+    #[serde(default)]
+    pub plot: Vec<PlotSpec>,
+}
+
+impl SharedBlocks {
+    /// `other`'s blocks after these, kind by kind.
+    pub fn extend(&mut self, other: SharedBlocks) {
+        self.reference.extend(other.reference);
+        self.curve.extend(other.curve);
+        self.delay.extend(other.delay);
+        self.ripple.extend(other.ripple);
+        self.bound.extend(other.bound);
+        self.plot.extend(other.plot);
+    }
+}
+
+impl StudyFile {
+    /// Put included blocks before this file's own, kind by kind.
+    pub fn prepend(&mut self, shared: SharedBlocks) {
+        fn front<T>(own: &mut Vec<T>, mut first: Vec<T>) {
+            first.append(own);
+            *own = first;
+        }
+        front(&mut self.reference, shared.reference);
+        front(&mut self.curve, shared.curve);
+        front(&mut self.delay, shared.delay);
+        front(&mut self.ripple, shared.ripple);
+        front(&mut self.bound, shared.bound);
+        front(&mut self.plot, shared.plot);
+    }
+}
+
 /// `[study]`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -132,6 +181,10 @@ pub struct StudyInfo {
     /// (a metric or curve norm; default: the convergence metric, if any).
     #[serde(default)]
     pub headline: Option<String>,
+    /// Files of shared blocks, relative to this file (`SharedBlocks`); their
+    /// blocks come before this file's own, in the order listed.
+    #[serde(default)]
+    pub include: Vec<PathBuf>,
 }
 
 /// `[profile.*]`: all three are required.
