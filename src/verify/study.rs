@@ -114,7 +114,7 @@ pub struct StudyFile {
 }
 
 /// A file named in `study.include`: blocks several studies share, and nothing else.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SharedBlocks {
     #[serde(default)]
@@ -129,18 +129,6 @@ pub struct SharedBlocks {
     pub bound: Vec<Bound>,
     #[serde(default)]
     pub plot: Vec<PlotSpec>,
-}
-
-impl SharedBlocks {
-    /// `other`'s blocks after these, kind by kind.
-    pub fn extend(&mut self, other: SharedBlocks) {
-        self.reference.extend(other.reference);
-        self.curve.extend(other.curve);
-        self.delay.extend(other.delay);
-        self.ripple.extend(other.ripple);
-        self.bound.extend(other.bound);
-        self.plot.extend(other.plot);
-    }
 }
 
 impl StudyFile {

@@ -42,7 +42,7 @@ pub fn parse_study_in(text: &str, file: &str, dir: Option<&Path>) -> Result<Stud
     let Some(dir) = dir else {
         return Err(SphError::input(file, "study.include", "included files are read relative to the study file: load it from its file"));
     };
-    let mut shared = SharedBlocks::default();
+    let mut shared: Vec<SharedBlocks> = Vec::with_capacity(includes.len());
     for (k, inc) in includes.iter().enumerate() {
         if inc.as_os_str().is_empty() {
             return Err(SphError::input(file, format!("study.include[{k}]"), "an empty path: name a file relative to the study file"));
@@ -50,9 +50,12 @@ pub fn parse_study_in(text: &str, file: &str, dir: Option<&Path>) -> Result<Stud
         let path = dir.join(inc);
         let text = read_limited(&path, "the file included by study.include")
             .map_err(|e| SphError::input(file, format!("study.include[{k}]"), e.to_string()))?;
-        shared.extend(parse_toml(&text, &path.display().to_string())?);
+        shared.push(parse_toml(&text, &path.display().to_string())?);
     }
-    spec.prepend(shared);
+    // the last first, so that the first listed ends up in front
+    for blocks in shared.into_iter().rev() {
+        spec.prepend(blocks);
+    }
     let names: Vec<String> = includes.iter().map(|p| p.display().to_string()).collect();
     super::study_check::validate(&spec, &format!("{file} (with {}, whose blocks come first)", names.join(", ")))?;
     Ok(spec)
