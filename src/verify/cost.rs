@@ -60,9 +60,20 @@ pub struct RunCost {
 }
 
 impl RunCost {
-    /// Particle-evaluations to run.
+    /// Particle-evaluations of the whole run.
     pub fn work(&self) -> f64 {
         self.n_fluid as f64 * self.steps_estimate * self.evaluations_per_step
+    }
+
+    /// The share of the run still to go: 0 when finished or importable, the steps
+    /// after the checkpoint's over the estimate when checkpointed (0 where it is
+    /// past the estimate), 1 otherwise.
+    pub fn share_left(&self) -> f64 {
+        match self.standing {
+            Standing::Done | Standing::Importable(_) => 0.0,
+            Standing::Checkpoint(k) => (1.0 - k as f64 / self.steps_estimate).clamp(0.0, 1.0),
+            Standing::ToRun => 1.0,
+        }
     }
 }
 
@@ -149,6 +160,7 @@ pub fn render(profile: Profile, costs: &[RunCost], rates: &dyn Fn(&str) -> Optio
         s,
         "Estimated steps: (t_end + relaxation) / Δt of the first step from the set-up (at rest, so a lower bound where the flow speeds up). \
          CPU time: particle-evaluations / the rate per thread of the same study's finished runs (all studies' rate where none is finished). \
+         Left: the runs to run, whole, and a checkpointed run's steps after its checkpoint. \
          A finished run's row also shows its steps and CPU time (wall × threads).\n"
     );
     let _ = writeln!(s, "| study | run | fluid particles | t_end [s] | relaxation [s] | Δt(0) [s] | steps (est.) | evaluations/step | standing | CPU (est.) [h] | steps (done) | CPU (done) [h] |");
@@ -159,6 +171,7 @@ pub fn render(profile: Profile, costs: &[RunCost], rates: &dyn Fn(&str) -> Optio
         let rate = rates(&c.study).or(global).unwrap_or(f64::NAN);
         let cpu = c.work() / rate;
         total += cpu;
+        left += cpu * c.share_left();
         let standing = match &c.standing {
             Standing::Done => {
                 count[0] += 1;
@@ -170,12 +183,10 @@ pub fn render(profile: Profile, costs: &[RunCost], rates: &dyn Fn(&str) -> Optio
             }
             Standing::Checkpoint(k) => {
                 count[2] += 1;
-                left += cpu;
                 format!("checkpoint at step {k}")
             }
             Standing::ToRun => {
                 count[3] += 1;
-                left += cpu;
                 "to run".to_string()
             }
         };
@@ -188,7 +199,7 @@ pub fn render(profile: Profile, costs: &[RunCost], rates: &dyn Fn(&str) -> Optio
     }
     let _ = writeln!(
         s,
-        "\n**{} runs**: {} done, {} importable, {} with a checkpoint, {} to run. CPU time (est.): {} h in all, **{} h left** (the checkpointed runs counted whole); on 2 cores at most 2× faster.",
+        "\n**{} runs**: {} done, {} importable, {} with a checkpoint, {} to run. CPU time (est.): {} h in all, **{} h left**; on 2 cores at most 2× faster.",
         costs.len(),
         count[0],
         count[1],
@@ -198,4 +209,40 @@ pub fn render(profile: Profile, costs: &[RunCost], rates: &dyn Fn(&str) -> Optio
         hours(left)
     );
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cost(run: &str, standing: Standing) -> RunCost {
+        RunCost {
+            study: "s".into(),
+            run: run.into(),
+            n_fluid: 100,
+            t_end: 1.0,
+            relax_time: 0.0,
+            dt0: 1e-3,
+            steps_estimate: 1000.0,
+            evaluations_per_step: 2.0,
+            standing,
+            done: None,
+        }
+    }
+
+    #[test]
+    fn a_checkpointed_run_leaves_only_its_steps_after_the_checkpoint() {
+        assert_eq!(cost("t", Standing::ToRun).work(), 100.0 * 1000.0 * 2.0, "particles × steps × evaluations");
+        assert_eq!(cost("c", Standing::Checkpoint(250)).share_left(), 0.75);
+        assert_eq!(cost("c", Standing::Checkpoint(5000)).share_left(), 0.0, "past the estimate: nothing counted");
+        assert_eq!(cost("d", Standing::Done).share_left(), 0.0);
+        assert_eq!(cost("i", Standing::Importable(PathBuf::from("x"))).share_left(), 0.0);
+        // 2e5 particle-evaluations a run; at 50 per CPU-second, 4000 s each
+        let runs = [cost("a", Standing::ToRun), cost("b", Standing::Checkpoint(500)), cost("c", Standing::Done)];
+        let page = render(Profile::Paper, &runs, &|_| Some(50.0), None);
+        assert!(page.contains("| s | a | 100 | 1 | 0 | 1.000e-3 | 1000 | 2 | to run | 1.11 |"), "{page}");
+        assert!(page.contains("| s | b | 100 | 1 | 0 | 1.000e-3 | 1000 | 2 | checkpoint at step 500 | 1.11 |"), "{page}");
+        // in all 3 × 4000 s; left 4000 + 2000 s
+        assert!(page.contains("**3 runs**: 1 done, 0 importable, 1 with a checkpoint, 1 to run. CPU time (est.): 3.33 h in all, **1.67 h left**"), "{page}");
+    }
 }
