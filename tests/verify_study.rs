@@ -136,6 +136,26 @@ fn names_axes_metrics_and_scales_are_checked() {
 }
 
 #[test]
+fn convergence_is_one_block_or_several_of_values_or_errors() {
+    use twophase_sph::verify::study::ConvergenceOf;
+    let one = parse_study(GOOD, "study.toml").unwrap();
+    assert_eq!(one.convergence.len(), 1, "a [convergence] table is one block");
+    assert_eq!((one.convergence[0].of, one.convergence[0].quantity()), (ConvergenceOf::Value, "mean_error_26".to_string()));
+    let block = |of: &str| format!("[[convergence]]\nmetric = \"mean_error_26\"\naxis = \"numerics.dx\"\n{of}");
+    let two = format!("{}\n{}\n[[plot]]", block(""), block("of = \"error\"\n"));
+    let many = parse_study(&GOOD.replacen("[convergence]\nmetric = \"mean_error_26\"\naxis = \"numerics.dx\"\n[[plot]]", &two, 1), "study.toml").unwrap();
+    assert_eq!(many.convergence.len(), 2, "[[convergence]] tables are several");
+    assert_eq!(many.convergence[1].of, ConvergenceOf::Error);
+    assert_eq!((many.convergence[1].quantity(), many.convergence[1].quantity_text()), ("mean_error_26_abs_error".to_string(), "|mean_error_26 − reference|".to_string()));
+    assert_names(&bad("axis = \"numerics.dx\"\n[[plot]]", "axis = \"numerics.dx\"\nof = \"errors\"\n[[plot]]"), "convergence", "errors");
+    let twice = format!("{}\n{}\n[[plot]]", block("of = \"error\"\n"), block("of = \"error\"\n"));
+    assert_names(&bad("[convergence]\nmetric = \"mean_error_26\"\naxis = \"numerics.dx\"\n[[plot]]", &twice), "convergence", "twice");
+    // an error needs the metric's reference
+    let max_speed = "[convergence]\nmetric = \"max_speed_end\"\naxis = \"numerics.dx\"\nof = \"error\"\n[[plot]]";
+    assert_names(&bad("[convergence]\nmetric = \"mean_error_26\"\naxis = \"numerics.dx\"\n[[plot]]", max_speed), "convergence.of", "needs a [[reference]]");
+}
+
+#[test]
 fn curve_x_shift_must_be_finite_and_stride_at_least_1() {
     let curve = |shift: &str| {
         format!(

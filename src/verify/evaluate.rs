@@ -7,7 +7,7 @@
 
 use super::reference::{read_table, RefTable};
 use super::result::RunResult;
-use super::study::{Bound, CurveReference, DelayReference, PointReference, Ripple, Study, TIMES_ONE, TIMES_REFERENCE};
+use super::study::{Bound, Convergence, ConvergenceOf, CurveReference, DelayReference, PointReference, Ripple, Study, TIMES_ONE, TIMES_REFERENCE};
 use super::study_check::{curve_norm_names, known_metrics};
 use super::summary::{solver_text, SummaryRow};
 use super::Profile;
@@ -242,7 +242,10 @@ pub fn check(study: &Study, profile: Profile, refs: &RefData, run: &RunResult, m
 /// One fit of the observed order: runs that differ only along the axis.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OrderFit {
+    /// The fitted quantity's name (`Convergence::quantity`).
     pub metric: String,
+    /// It in words (`Convergence::quantity_text`).
+    pub quantity: String,
     pub axis: String,
     /// The other coordinates of the group ("" when the axis is the only one).
     pub group: String,
@@ -257,9 +260,19 @@ pub struct OrderFit {
     pub grid: Option<GridConvergence>,
 }
 
-/// Observed orders of the study's `[convergence]`, one per group of other coordinates.
+/// Observed orders of the study's `[convergence]` blocks, one per block and
+/// group of other coordinates.
 pub fn convergence(study: &Study, refs: &RefData, runs: &[RunResult]) -> Vec<OrderFit> {
-    let Some(c) = &study.spec.convergence else { return vec![] };
+    study.spec.convergence.iter().flat_map(|c| convergence_of(study, c, refs, runs)).collect()
+}
+
+/// One `[convergence]`: the fitted quantity per run (the metric, or its distance
+/// from the run's reference: NaN, left out, where the run has none).
+fn convergence_of(study: &Study, c: &Convergence, refs: &RefData, runs: &[RunResult]) -> Vec<OrderFit> {
+    let of_run = |r: &RunResult| match c.of {
+        ConvergenceOf::Value => r.metric(&c.metric),
+        ConvergenceOf::Error => reference_of(study, refs, r, &c.metric).map_or(f64::NAN, |v| (r.metric(&c.metric) - v).abs()),
+    };
     let mut groups: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     for r in runs {
         let Some(x) = r.coord(&c.axis).and_then(|k| k.value) else { continue };
@@ -271,15 +284,16 @@ pub fn convergence(study: &Study, refs: &RefData, runs: &[RunResult]) -> Vec<Ord
             .collect::<Vec<_>>()
             .join(", ");
         match groups.iter_mut().find(|(n, _)| *n == g) {
-            Some((_, v)) => v.push((x, r.metric(&c.metric))),
-            None => groups.push((g, vec![(x, r.metric(&c.metric))])),
+            Some((_, v)) => v.push((x, of_run(r))),
+            None => groups.push((g, vec![(x, of_run(r))])),
         }
     }
+    // the reference table's own order, of a metric it tabulates against the axis
     let reference = study
         .spec
         .reference
         .iter()
-        .find(|r| r.metric == c.metric && r.parameter == c.axis)
+        .find(|r| c.of == ConvergenceOf::Value && r.metric == c.metric && r.parameter == c.axis)
         .and_then(|r| {
             let (xs, ys) = ref_columns(refs, &r.file, &r.x, &r.y);
             observed_order(&xs, &ys).map(|o| (r.label.clone(), o))
@@ -289,12 +303,14 @@ pub fn convergence(study: &Study, refs: &RefData, runs: &[RunResult]) -> Vec<Ord
         .map(|(group, points)| {
             let (xs, ys): (Vec<f64>, Vec<f64>) = points.iter().copied().unzip();
             OrderFit {
-                metric: c.metric.clone(),
+                metric: c.quantity(),
+                quantity: c.quantity_text(),
                 axis: c.axis.clone(),
                 group,
                 ours: observed_order(&xs, &ys),
                 levels: levels(&points),
-                grid: grid_convergence(&points),
+                // an error extrapolates to zero: Richardson is of values
+                grid: (c.of == ConvergenceOf::Value).then(|| grid_convergence(&points)).flatten(),
                 points,
                 reference: reference.clone(),
             }
@@ -339,7 +355,7 @@ pub fn summary_rows(study: &Study, profile: Profile, refs: &RefData, runs: &[Run
             o.axis,
             xs.join(", "),
             if o.group.is_empty() { String::new() } else { format!(" at {}", o.group) },
-            o.metric,
+            o.quantity,
             o.axis,
             fit.points
         );
@@ -432,5 +448,96 @@ mod tests {
         assert_eq!(ys, vec![99.0, 0.3, 0.9]);
         c.stride = Some(1);
         assert_eq!(curve_points(&c, &refs, &scales).0.len(), 5);
+    }
+
+    /// A run of the rise velocity `v` at Δx = `dx` (σ = `sigma`: the reference's
+    /// parameter; None: a run the reference does not cover).
+    fn bubble_run(dx: f64, sigma: Option<f64>, v: f64) -> RunResult {
+        let numerics = match sigma {
+            Some(s) => serde_json::json!({ "dx": dx, "sigma": s }),
+            None => serde_json::json!({ "dx": dx }),
+        };
+        let summary = crate::output::run_summary::RunSummary {
+            case: "b".into(),
+            params: serde_json::json!({ "numerics": numerics }),
+            solver: crate::physics::generalized_wall::tests::params(),
+            particles: BTreeMap::new(),
+            steps: 1,
+            t_end: 3.0,
+            dt_min: 0.01,
+            dt_max: 0.01,
+            wall_s: 1.0,
+            threads: 1,
+            particle_steps_per_s: 1.0,
+            mass_start: BTreeMap::new(),
+            mass_end: BTreeMap::new(),
+            status: "ok".into(),
+            frames: 2,
+            neighbour_builds: 1,
+            neighbours_mean: 20.0,
+            max_speed_end: 0.0,
+            relax: None,
+            dt_limited_by: Default::default(),
+        };
+        let measured = super::super::analysis::measured::Measured { metrics: BTreeMap::from([("rise_velocity_max".to_string(), v)]), ..Default::default() };
+        let coords = vec![super::super::study::Coord { axis: "numerics.dx".into(), label: format!("{dx}"), value: Some(dx) }];
+        RunResult { study: "b".into(), run: format!("dx_{dx}"), profile: Profile::Quick, sets: vec![], coords, summary, measured, code: String::new() }
+    }
+
+    /// `of = "error"` fits |value − reference| (0.04, 0.01, 0.0025 about 0.25:
+    /// order 2), leaves out the run the reference does not cover and extrapolates
+    /// nothing; the value's own block beside it fits the four values, with
+    /// Richardson.
+    #[test]
+    fn an_error_convergence_fits_the_distance_from_the_reference() {
+        let text = r#"
+[study]
+name = "b"
+title = "B"
+case = "../cases/hysing_bubble.toml"
+analysis = "bubble_benchmark"
+metrics = ["finished", "rise_velocity_max"]
+[profile.quick]
+sweep = [{ key = "numerics.dx", values = [0.1, 0.05, 0.025, 0.0125] }]
+[profile.standard]
+sweep = [{ key = "numerics.dx", values = [0.1] }]
+[profile.paper]
+sweep = [{ key = "numerics.dx", values = [0.1] }]
+[[reference]]
+metric = "rise_velocity_max"
+file = "r.csv"
+x = "sigma"
+y = "v"
+parameter = "numerics.sigma"
+label = "R"
+[[convergence]]
+metric = "rise_velocity_max"
+axis = "numerics.dx"
+[[convergence]]
+metric = "rise_velocity_max"
+axis = "numerics.dx"
+of = "error"
+"#;
+        let spec = super::super::study_load::parse_study(text, "b.toml").unwrap();
+        let study = Study { spec, file: "b.toml".into(), case_path: "b.toml".into() };
+        let refs = RefData::from([("r.csv".to_string(), RefTable { header: vec!["sigma".into(), "v".into()], rows: vec![vec![24.5, 0.25]] })]);
+        let runs = [bubble_run(0.1, Some(24.5), 0.29), bubble_run(0.05, Some(24.5), 0.24), bubble_run(0.025, Some(24.5), 0.2525), bubble_run(0.0125, None, 0.25)];
+        let fits = convergence(&study, &refs, &runs);
+        assert_eq!(fits.len(), 2, "one group per block: {fits:?}");
+        let (value, error) = (&fits[0], &fits[1]);
+        assert_eq!((value.metric.as_str(), error.metric.as_str()), ("rise_velocity_max", "rise_velocity_max_abs_error"));
+        assert_eq!(error.quantity, "|rise_velocity_max − reference|");
+        assert_eq!(value.ours.map(|f| f.points), Some(4));
+        assert!(value.grid.is_some(), "values are extrapolated");
+        let fit = error.ours.expect("three errors fit");
+        assert_eq!(fit.points, 3, "the run without a reference is left out");
+        assert!((fit.order - 2.0).abs() < 1e-9, "order {}", fit.order);
+        assert!(error.grid.is_none(), "an error is not extrapolated");
+        let per_level: Vec<f64> = error.levels.iter().map(|l| l.value).collect();
+        assert_eq!(per_level.len(), 3);
+        for (got, want) in per_level.iter().zip([0.0025, 0.01, 0.04]) {
+            assert!((got - want).abs() < 1e-12, "finest first, the distance not the signed error: {per_level:?}");
+        }
+        assert!(error.levels[0].order.is_some_and(|p| (p - 2.0).abs() < 1e-9));
     }
 }

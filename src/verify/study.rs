@@ -67,6 +67,8 @@
 //! [convergence]                        # observed order of a metric along a numeric axis
 //! metric = "mean_error_26"
 //! axis = "numerics.dx"
+//! # of = "error"                      # of |metric − its [[reference]] value| (default "value":
+//! #                                   # the metric itself); several: [[convergence]] blocks
 //!
 //! [[plot]]
 //! kind = "metric_vs_axis"              # profile | profile_overlay | metric_vs_time | metric_vs_axis | snapshots | scatter
@@ -107,10 +109,31 @@ pub struct StudyFile {
     pub ripple: Vec<Ripple>,
     #[serde(default)]
     pub bound: Vec<Bound>,
-    #[serde(default)]
-    pub convergence: Option<Convergence>,
+    /// `[convergence]`, or several as `[[convergence]]`.
+    #[serde(default, deserialize_with = "one_or_many")]
+    pub convergence: Vec<Convergence>,
     #[serde(default)]
     pub plot: Vec<PlotSpec>,
+}
+
+/// A `[convergence]` table or an array of `[[convergence]]` tables, each read as
+/// [`Convergence`] (its own field errors kept).
+fn one_or_many<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<Convergence>, D::Error> {
+    use serde::de::value::{MapAccessDeserializer, SeqAccessDeserializer};
+    struct OneOrMany;
+    impl<'de> serde::de::Visitor<'de> for OneOrMany {
+        type Value = Vec<Convergence>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a [convergence] table or [[convergence]] tables")
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, a: A) -> Result<Self::Value, A::Error> {
+            Convergence::deserialize(MapAccessDeserializer::new(a)).map(|c| vec![c])
+        }
+        fn visit_seq<A: serde::de::SeqAccess<'de>>(self, a: A) -> Result<Self::Value, A::Error> {
+            Vec::deserialize(SeqAccessDeserializer::new(a))
+        }
+    }
+    d.deserialize_any(OneOrMany)
 }
 
 /// A file named in `study.include`: blocks several studies share, and nothing else.
@@ -485,6 +508,40 @@ pub struct Convergence {
     pub metric: String,
     /// A numeric sweep axis (`numerics.dx`).
     pub axis: String,
+    /// What converges: the metric's value or its error against its `[[reference]]`.
+    #[serde(default)]
+    pub of: ConvergenceOf,
+}
+
+/// What a `[convergence]` fits along its axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConvergenceOf {
+    /// The metric itself (an error metric, or a value for Richardson extrapolation).
+    #[default]
+    Value,
+    /// |value − reference|, the run's reference from the study's `[[reference]]` of
+    /// the metric (runs without one are left out).
+    Error,
+}
+
+impl Convergence {
+    /// The name of what is fitted: the metric, or `METRIC_abs_error` (its rows
+    /// in the summary are `observed_order_` this).
+    pub fn quantity(&self) -> String {
+        match self.of {
+            ConvergenceOf::Value => self.metric.clone(),
+            ConvergenceOf::Error => format!("{}_abs_error", self.metric),
+        }
+    }
+
+    /// What is fitted, in words: `METRIC` or `|METRIC − reference|`.
+    pub fn quantity_text(&self) -> String {
+        match self.of {
+            ConvergenceOf::Value => self.metric.clone(),
+            ConvergenceOf::Error => format!("|{} − reference|", self.metric),
+        }
+    }
 }
 
 /// Plot kinds.

@@ -3,7 +3,7 @@
 //! file and the field (`profile.quick.sweep[0].values`).
 
 use super::analysis::AnalysisKind;
-use super::study::{Axis, CurveReference, ProfileSpec, StudyFile, TIMES_ONE, TIMES_REFERENCE};
+use super::study::{Axis, ConvergenceOf, CurveReference, ProfileSpec, StudyFile, TIMES_ONE, TIMES_REFERENCE};
 use crate::case::overrides::parse_assignment;
 use crate::error::{Result, SphError};
 
@@ -364,7 +364,7 @@ fn check_plots(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<()> {
     use super::study::PlotKind;
     let metrics = known_metrics(spec);
     let series: Vec<&str> = kind.series().iter().map(|m| m.name).collect();
-    if let Some(c) = &spec.convergence {
+    for (k, c) in spec.convergence.iter().enumerate() {
         if !metrics.contains(&c.metric) {
             return Err(err(file, "convergence.metric", format!("`{}` is not in study.metrics nor a curve norm", c.metric)));
         }
@@ -374,6 +374,12 @@ fn check_plots(spec: &StudyFile, kind: AnalysisKind, file: &str) -> Result<()> {
                 "convergence.axis",
                 format!("`{}` is not a `key` sweep axis of every profile", c.axis),
             ));
+        }
+        if c.of == ConvergenceOf::Error && !spec.reference.iter().any(|r| r.metric == c.metric) {
+            return Err(err(file, "convergence.of", format!("\"error\" of `{}` needs a [[reference]] of that metric", c.metric)));
+        }
+        if spec.convergence[..k].iter().any(|o| o.quantity() == c.quantity() && o.axis == c.axis) {
+            return Err(err(file, "convergence", format!("{} along `{}` twice", c.quantity_text(), c.axis)));
         }
     }
     if let Some(h) = &spec.study.headline {

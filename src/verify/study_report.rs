@@ -15,6 +15,7 @@ use super::summary::{param_pairs, SummaryRow};
 use super::Profile;
 pub use super::study_ctx::Ctx;
 use crate::error::{Result, SphError};
+use crate::metrics::grid_convergence::Level;
 use crate::metrics::curve::interpolate;
 use crate::report::format::{csv_num, csv_opt, md_num, md_opt, sig};
 use crate::report::table::Table;
@@ -211,7 +212,10 @@ fn orders_md(orders: &[OrderFit]) -> String {
             format!("{}{se} over {} runs", sig(f.order, 3), f.points)
         });
         let group = if o.group.is_empty() { String::new() } else { format!(" at {}", o.group) };
-        let _ = writeln!(s, "- Observed order of `{}` along `{}`{group}: {ours}.", o.metric, o.axis);
+        let _ = writeln!(s, "- Observed order of `{}` along `{}`{group}: {ours}.", o.quantity, o.axis);
+        if o.levels.len() >= 2 {
+            let _ = writeln!(s, "  {}", levels_md(&o.axis, &o.levels));
+        }
         if let Some((label, f)) = &o.reference {
             let _ = writeln!(
                 s,
@@ -224,6 +228,19 @@ fn orders_md(orders: &[OrderFit]) -> String {
         }
     }
     s
+}
+
+/// A sweep's levels in one line, finest first (deal.II's table: value, then the
+/// ratio to the next coarser level and the order it gives).
+fn levels_md(axis: &str, levels: &[Level]) -> String {
+    let join = |f: &dyn Fn(&Level) -> Option<String>| levels.iter().filter_map(f).collect::<Vec<_>>().join(" / ");
+    format!(
+        "Per level, finest first (`{axis}` = {}): {}; ratio to the next coarser {}; order {}.",
+        join(&|l| Some(sig(l.h, 3))),
+        join(&|l| Some(sig(l.value, 3))),
+        join(&|l| l.ratio.map(|r| sig(r, 3))),
+        join(&|l| Some(l.order.map_or("–".into(), |p| sig(p, 3))).filter(|_| l.ratio.is_some())),
+    )
 }
 
 fn write_results(c: &Ctx, orders: &[OrderFit]) -> Result<Vec<(String, String)>> {
@@ -397,7 +414,7 @@ fn paper_vs_code_table(c: &Ctx, orders: &[OrderFit]) -> Table {
             if o.group.is_empty() { String::new() } else { format!(" at {}", o.group) }
         );
         t.push(vec![
-            format!("observed order of {}", o.metric),
+            format!("observed order of {}", o.quantity),
             label,
             where_,
             "all".into(),
@@ -629,7 +646,7 @@ pub fn write_study(study: &Study, profile: Profile, refs: &RefData, runs: &[RunR
     tables.extend(write_timings(&c)?);
     let plots = super::study_plots::write_plots(&c)?;
     let rows = summary_rows(study, profile, refs, runs, &orders);
-    let metric = study.spec.study.headline.as_deref().or(study.spec.convergence.as_ref().map(|c| c.metric.as_str()));
+    let metric = study.spec.study.headline.as_deref().or(study.spec.convergence.first().map(|c| c.metric.as_str()));
     let keys: Vec<RunKey> = runs.iter().map(RunKey::of).collect();
     Ok(StudyOutput {
         name: study.name().into(),
