@@ -148,6 +148,11 @@ fn convergence_is_one_block_or_several_of_values_or_errors() {
     assert_eq!(many.convergence[1].of, ConvergenceOf::Error);
     assert_eq!((many.convergence[1].quantity(), many.convergence[1].quantity_text()), ("mean_error_26_abs_error".to_string(), "|mean_error_26 − reference|".to_string()));
     assert_names(&bad("axis = \"numerics.dx\"\n[[plot]]", "axis = \"numerics.dx\"\nof = \"errors\"\n[[plot]]"), "convergence", "errors");
+    let limit = parse_study(&GOOD.replacen("axis = \"numerics.dx\"\n[[plot]]", "axis = \"numerics.dx\"\nof = \"limit\"\n[[plot]]", 1), "study.toml").unwrap();
+    assert_eq!((limit.convergence[0].of, limit.convergence[0].quantity()), (ConvergenceOf::Limit, "mean_error_26".to_string()));
+    // a value and its limit would give the same rows
+    let both = format!("{}\n{}\n[[plot]]", block(""), block("of = \"limit\"\n"));
+    assert_names(&bad("[convergence]\nmetric = \"mean_error_26\"\naxis = \"numerics.dx\"\n[[plot]]", &both), "convergence", "twice");
     let twice = format!("{}\n{}\n[[plot]]", block("of = \"error\"\n"), block("of = \"error\"\n"));
     assert_names(&bad("[convergence]\nmetric = \"mean_error_26\"\naxis = \"numerics.dx\"\n[[plot]]", &twice), "convergence", "twice");
     // an error needs the metric's reference

@@ -246,6 +246,8 @@ pub struct OrderFit {
     pub metric: String,
     /// It in words (`Convergence::quantity_text`).
     pub quantity: String,
+    /// The block's `of`.
+    pub of: ConvergenceOf,
     pub axis: String,
     /// The other coordinates of the group ("" when the axis is the only one).
     pub group: String,
@@ -270,7 +272,7 @@ pub fn convergence(study: &Study, refs: &RefData, runs: &[RunResult]) -> Vec<Ord
 /// from the run's reference: NaN, left out, where the run has none).
 fn convergence_of(study: &Study, c: &Convergence, refs: &RefData, runs: &[RunResult]) -> Vec<OrderFit> {
     let of_run = |r: &RunResult| match c.of {
-        ConvergenceOf::Value => r.metric(&c.metric),
+        ConvergenceOf::Value | ConvergenceOf::Limit => r.metric(&c.metric),
         ConvergenceOf::Error => reference_of(study, refs, r, &c.metric).map_or(f64::NAN, |v| (r.metric(&c.metric) - v).abs()),
     };
     let mut groups: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
@@ -302,15 +304,22 @@ fn convergence_of(study: &Study, c: &Convergence, refs: &RefData, runs: &[RunRes
         .into_iter()
         .map(|(group, points)| {
             let (xs, ys): (Vec<f64>, Vec<f64>) = points.iter().copied().unzip();
+            let limit = c.of == ConvergenceOf::Limit;
+            let mut per_level = levels(&points);
+            if limit {
+                // a value's ratio between levels is not an error's: no order
+                per_level.iter_mut().for_each(|l| (l.ratio, l.order) = (None, None));
+            }
             OrderFit {
                 metric: c.quantity(),
                 quantity: c.quantity_text(),
+                of: c.of,
                 axis: c.axis.clone(),
                 group,
-                ours: observed_order(&xs, &ys),
-                levels: levels(&points),
+                ours: (!limit).then(|| observed_order(&xs, &ys)).flatten(),
+                levels: per_level,
                 // an error extrapolates to zero: Richardson is of values
-                grid: (c.of == ConvergenceOf::Value).then(|| grid_convergence(&points)).flatten(),
+                grid: (c.of != ConvergenceOf::Error).then(|| grid_convergence(&points)).flatten(),
                 points,
                 reference: reference.clone(),
             }
@@ -348,17 +357,14 @@ pub fn summary_rows(study: &Study, profile: Profile, refs: &RefData, runs: &[Run
         }
     }
     for o in orders {
-        let Some(fit) = o.ours else { continue };
         let xs: Vec<String> = o.points.iter().map(|p| format!("{}", p.0)).collect();
-        let params = format!(
-            "{} = [{}]{}; least-squares slope of log {} vs log {} over {} runs",
-            o.axis,
-            xs.join(", "),
-            if o.group.is_empty() { String::new() } else { format!(" at {}", o.group) },
-            o.quantity,
-            o.axis,
-            fit.points
-        );
+        let sweep = format!("{} = [{}]{}", o.axis, xs.join(", "), if o.group.is_empty() { String::new() } else { format!(" at {}", o.group) });
+        // a limit's rows name only its sweep; an error's its least-squares fit as well
+        let params = match o.ours {
+            Some(fit) => format!("{sweep}; least-squares slope of log {} vs log {} over {} runs", o.quantity, o.axis, fit.points),
+            None if o.of == ConvergenceOf::Limit => sweep,
+            None => continue,
+        };
         let row = |metric: String, value: f64, reference: Option<f64>| SummaryRow {
             study: study.name().into(),
             metric,
@@ -370,12 +376,14 @@ pub fn summary_rows(study: &Study, profile: Profile, refs: &RefData, runs: &[Run
             pass: true,
             ci95: None,
         };
-        rows.push(SummaryRow { ci95: fit.ci95, ..row(format!("observed_order_{}", o.metric), fit.order, o.reference.as_ref().map(|r| r.1.order)) });
-        rows.push(row(
-            format!("observed_order_{}_std_error", o.metric),
-            fit.std_error,
-            o.reference.as_ref().map(|r| r.1.std_error),
-        ));
+        if let Some(fit) = o.ours {
+            rows.push(SummaryRow { ci95: fit.ci95, ..row(format!("observed_order_{}", o.metric), fit.order, o.reference.as_ref().map(|r| r.1.order)) });
+            rows.push(row(
+                format!("observed_order_{}_std_error", o.metric),
+                fit.std_error,
+                o.reference.as_ref().map(|r| r.1.std_error),
+            ));
+        }
         if let Some(g) = o.grid {
             let three = |what: &str| format!("{params}; {what} of the three finest levels (Celik et al. 2008){}", if g.oscillatory { ", oscillatory: not reliable" } else { "" });
             let unit = unit_of(study, &o.metric);
@@ -486,8 +494,7 @@ mod tests {
 
     /// `of = "error"` fits |value − reference| (0.04, 0.01, 0.0025 about 0.25:
     /// order 2), leaves out the run the reference does not cover and extrapolates
-    /// nothing; the value's own block beside it fits the four values, with
-    /// Richardson.
+    /// nothing; `of = "limit"` beside it only extrapolates the four values.
     #[test]
     fn an_error_convergence_fits_the_distance_from_the_reference() {
         let text = r#"
@@ -513,6 +520,7 @@ label = "R"
 [[convergence]]
 metric = "rise_velocity_max"
 axis = "numerics.dx"
+of = "limit"
 [[convergence]]
 metric = "rise_velocity_max"
 axis = "numerics.dx"
@@ -527,8 +535,14 @@ of = "error"
         let (value, error) = (&fits[0], &fits[1]);
         assert_eq!((value.metric.as_str(), error.metric.as_str()), ("rise_velocity_max", "rise_velocity_max_abs_error"));
         assert_eq!(error.quantity, "|rise_velocity_max − reference|");
-        assert_eq!(value.ours.map(|f| f.points), Some(4));
-        assert!(value.grid.is_some(), "values are extrapolated");
+        assert!(value.ours.is_none(), "a limit has no least-squares order");
+        assert!(value.levels.len() == 4 && value.levels.iter().all(|l| l.ratio.is_none() && l.order.is_none()), "nor ratios per level");
+        let g = value.grid.expect("a limit is extrapolated");
+        // the three finest levels 0.25, 0.2525, 0.24 oscillate
+        assert!(g.oscillatory, "{g:?}");
+        let rows = summary_rows(&study, Profile::Quick, &refs, &runs, &fits);
+        let names: Vec<&str> = rows.iter().map(|r| r.metric.as_str()).filter(|m| m.contains("order") || m.contains("richardson")).collect();
+        assert_eq!(names, ["richardson_rise_velocity_max", "gci_order_rise_velocity_max", "observed_order_rise_velocity_max_abs_error", "observed_order_rise_velocity_max_abs_error_std_error"]);
         let fit = error.ours.expect("three errors fit");
         assert_eq!(fit.points, 3, "the run without a reference is left out");
         assert!((fit.order - 2.0).abs() < 1e-9, "order {}", fit.order);

@@ -68,7 +68,8 @@
 //! metric = "mean_error_26"
 //! axis = "numerics.dx"
 //! # of = "error"                      # of |metric − its [[reference]] value| (default "value":
-//! #                                   # the metric itself); several: [[convergence]] blocks
+//! #                                   # the metric itself, an error; "limit": a value, its
+//! #                                   # Richardson extrapolation only); several: [[convergence]]
 //!
 //! [[plot]]
 //! kind = "metric_vs_axis"              # profile | profile_overlay | metric_vs_time | metric_vs_axis | snapshots | scatter
@@ -523,6 +524,11 @@ pub enum ConvergenceOf {
     /// |value − reference|, the run's reference from the study's `[[reference]]` of
     /// the metric (runs without one are left out).
     Error,
+    /// A value tending to a limit not known beforehand (a benchmark's rise
+    /// velocity): the Richardson extrapolation, apparent order and GCI of its three
+    /// finest levels only; no least-squares order, no ratio per level (both are of
+    /// errors).
+    Limit,
 }
 
 impl Convergence {
@@ -530,7 +536,7 @@ impl Convergence {
     /// in the summary are `observed_order_` this).
     pub fn quantity(&self) -> String {
         match self.of {
-            ConvergenceOf::Value => self.metric.clone(),
+            ConvergenceOf::Value | ConvergenceOf::Limit => self.metric.clone(),
             ConvergenceOf::Error => format!("{}_abs_error", self.metric),
         }
     }
@@ -538,7 +544,7 @@ impl Convergence {
     /// What is fitted, in words: `METRIC` or `|METRIC − reference|`.
     pub fn quantity_text(&self) -> String {
         match self.of {
-            ConvergenceOf::Value => self.metric.clone(),
+            ConvergenceOf::Value | ConvergenceOf::Limit => self.metric.clone(),
             ConvergenceOf::Error => format!("|{} − reference|", self.metric),
         }
     }

@@ -9,7 +9,7 @@
 use super::evaluate::{check, close, convergence, curve_metrics, curve_norms_of, curve_points, point_value, ref_columns, summary_rows, unit_of, OrderFit, RefData};
 use super::result::RunResult;
 use super::scoreboard::{headline, Headline, RunKey};
-use super::study::Study;
+use super::study::{ConvergenceOf, Study};
 use super::study_check::known_metrics;
 use super::summary::{param_pairs, SummaryRow};
 use super::Profile;
@@ -212,7 +212,15 @@ fn orders_md(orders: &[OrderFit]) -> String {
             format!("{}{se} over {} runs", sig(f.order, 3), f.points)
         });
         let group = if o.group.is_empty() { String::new() } else { format!(" at {}", o.group) };
-        let _ = writeln!(s, "- Observed order of `{}` along `{}`{group}: {ours}.", o.quantity, o.axis);
+        if o.of == ConvergenceOf::Limit {
+            let ext = o.grid.map_or("not computable (fewer than three levels, or equal values)".to_string(), |g| {
+                let osc = if g.oscillatory { "; the values oscillate, so it is not reliable" } else { "" };
+                format!("{} (apparent order {}, GCI of the finest level {}{osc})", sig(g.extrapolated, 4), sig(g.order, 3), sig(g.gci_fine, 2))
+            });
+            let _ = writeln!(s, "- Richardson extrapolation of `{}` along `{}`{group} from its three finest levels (Celik et al. 2008): {ext}.", o.quantity, o.axis);
+        } else {
+            let _ = writeln!(s, "- Observed order of `{}` along `{}`{group}: {ours}.", o.quantity, o.axis);
+        }
         if o.levels.len() >= 2 {
             let _ = writeln!(s, "  {}", levels_md(&o.axis, &o.levels));
         }
@@ -231,16 +239,15 @@ fn orders_md(orders: &[OrderFit]) -> String {
 }
 
 /// A sweep's levels in one line, finest first (deal.II's table: value, then the
-/// ratio to the next coarser level and the order it gives).
+/// ratio to the next coarser level and the order it gives, where the fit has them).
 fn levels_md(axis: &str, levels: &[Level]) -> String {
     let join = |f: &dyn Fn(&Level) -> Option<String>| levels.iter().filter_map(f).collect::<Vec<_>>().join(" / ");
-    format!(
-        "Per level, finest first (`{axis}` = {}): {}; ratio to the next coarser {}; order {}.",
-        join(&|l| Some(sig(l.h, 3))),
-        join(&|l| Some(sig(l.value, 3))),
-        join(&|l| l.ratio.map(|r| sig(r, 3))),
-        join(&|l| Some(l.order.map_or("–".into(), |p| sig(p, 3))).filter(|_| l.ratio.is_some())),
-    )
+    let mut line = format!("Per level, finest first (`{axis}` = {}): {}", join(&|l| Some(sig(l.h, 3))), join(&|l| Some(sig(l.value, 3))));
+    if levels.iter().any(|l| l.ratio.is_some()) {
+        let order = join(&|l| l.ratio.map(|_| l.order.map_or("–".into(), |p| sig(p, 3))));
+        line += &format!("; ratio to the next coarser {}; order {order}", join(&|l| l.ratio.map(|r| sig(r, 3))));
+    }
+    line + "."
 }
 
 fn write_results(c: &Ctx, orders: &[OrderFit]) -> Result<Vec<(String, String)>> {
@@ -405,7 +412,7 @@ fn paper_vs_code_table(c: &Ctx, orders: &[OrderFit]) -> Table {
             }
         }
     }
-    for o in orders {
+    for o in orders.iter().filter(|o| o.of != ConvergenceOf::Limit) {
         let (label, reference) = o.reference.as_ref().map_or((String::new(), None), |(l, f)| (l.clone(), Some(f.order)));
         let ours = o.ours.map(|f| f.order);
         let where_ = format!(
@@ -470,7 +477,8 @@ fn write_convergence(c: &Ctx, orders: &[OrderFit]) -> Result<Vec<(String, String
             .map(String::from)
             .to_vec(),
     );
-    for o in orders {
+    // a limit has no least-squares order: its Richardson extrapolation is in the levels' table
+    for o in orders.iter().filter(|o| o.of != ConvergenceOf::Limit) {
         let mut push = |source: String, f: Option<crate::metrics::convergence::ObservedOrder>| {
             t.push(vec![
                 source,
