@@ -67,11 +67,12 @@ impl RunSummary {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::timestep::DtLimitCounts;
 
-    fn summary(dt_limited_by: DtLimitCounts) -> RunSummary {
+    /// A summary of a short run (case "c", no parameters), for tests.
+    pub(crate) fn summary(dt_limited_by: DtLimitCounts) -> RunSummary {
         RunSummary {
             case: "c".into(),
             params: serde_json::Value::Null,

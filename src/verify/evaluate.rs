@@ -465,28 +465,9 @@ mod tests {
             Some(s) => serde_json::json!({ "dx": dx, "sigma": s }),
             None => serde_json::json!({ "dx": dx }),
         };
-        let summary = crate::output::run_summary::RunSummary {
-            case: "b".into(),
-            params: serde_json::json!({ "numerics": numerics }),
-            solver: crate::physics::generalized_wall::tests::params(),
-            particles: BTreeMap::new(),
-            steps: 1,
-            t_end: 3.0,
-            dt_min: 0.01,
-            dt_max: 0.01,
-            wall_s: 1.0,
-            threads: 1,
-            particle_steps_per_s: 1.0,
-            mass_start: BTreeMap::new(),
-            mass_end: BTreeMap::new(),
-            status: "ok".into(),
-            frames: 2,
-            neighbour_builds: 1,
-            neighbours_mean: 20.0,
-            max_speed_end: 0.0,
-            relax: None,
-            dt_limited_by: Default::default(),
-        };
+        let mut summary = crate::output::run_summary::tests::summary(Default::default());
+        summary.params = serde_json::json!({ "numerics": numerics });
+        summary.t_end = 3.0;
         let measured = super::super::analysis::measured::Measured { metrics: BTreeMap::from([("rise_velocity_max".to_string(), v)]), ..Default::default() };
         let coords = vec![super::super::study::Coord { axis: "numerics.dx".into(), label: format!("{dx}"), value: Some(dx) }];
         RunResult { study: "b".into(), run: format!("dx_{dx}"), profile: Profile::Quick, sets: vec![], coords, summary, measured, code: String::new() }
