@@ -202,7 +202,19 @@ fn bounds_text(c: &Ctx) -> String {
 
 fn orders_md(orders: &[OrderFit]) -> String {
     let mut s = String::new();
-    for o in orders {
+    // fits with at most one usable run and nothing else to state, counted per quantity
+    let empty = |o: &OrderFit| o.levels.len() < 2 && o.reference.is_none();
+    let mut counted: Vec<(&str, &str, usize)> = Vec::new();
+    for o in orders.iter().filter(|o| empty(o)) {
+        match counted.iter_mut().find(|(q, a, _)| *q == o.quantity && *a == o.axis) {
+            Some((_, _, n)) => *n += 1,
+            None => counted.push((&o.quantity, &o.axis, 1)),
+        }
+    }
+    for (q, a, n) in counted {
+        let _ = writeln!(s, "- `{q}` along `{a}`: nothing to fit in {n} group{} (one usable run or none in each).", if n == 1 { "" } else { "s" });
+    }
+    for o in orders.iter().filter(|o| !empty(o)) {
         let ours = o.ours.map_or("not computable (fewer than two usable runs)".to_string(), |f| {
             let se = match (f.std_error.is_finite(), f.ci95) {
                 (true, Some([lo, hi])) => format!(" ± {} (95 % CI [{}, {}], Student t, {} dof)", sig(f.std_error, 3), sig(lo, 3), sig(hi, 3), f.points - 2),
