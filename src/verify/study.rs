@@ -509,7 +509,8 @@ pub struct Convergence {
     pub metric: String,
     /// A numeric sweep axis (`numerics.dx`).
     pub axis: String,
-    /// What converges: the metric's value or its error against its `[[reference]]`.
+    /// What is fitted: the metric itself, its distance from its `[[reference]]`,
+    /// or its limit.
     #[serde(default)]
     pub of: ConvergenceOf,
 }
@@ -518,7 +519,8 @@ pub struct Convergence {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ConvergenceOf {
-    /// The metric itself (an error metric, or a value for Richardson extrapolation).
+    /// The metric itself, an error (the least-squares order, the ratio per level
+    /// and, with three levels, Richardson extrapolation).
     #[default]
     Value,
     /// |value − reference|, the run's reference from the study's `[[reference]]` of

@@ -215,14 +215,6 @@ fn orders_md(orders: &[OrderFit]) -> String {
         let _ = writeln!(s, "- `{q}` along `{a}`: nothing to fit in {n} group{} (one usable run or none in each).", if n == 1 { "" } else { "s" });
     }
     for o in orders.iter().filter(|o| !empty(o)) {
-        let ours = o.ours.map_or("not computable (fewer than two usable runs)".to_string(), |f| {
-            let se = match (f.std_error.is_finite(), f.ci95) {
-                (true, Some([lo, hi])) => format!(" ± {} (95 % CI [{}, {}], Student t, {} dof)", sig(f.std_error, 3), sig(lo, 3), sig(hi, 3), f.points - 2),
-                (true, None) => format!(" ± {}", sig(f.std_error, 3)),
-                _ => " (standard error and 95 % CI not determined from two points)".into(),
-            };
-            format!("{}{se} over {} runs", sig(f.order, 3), f.points)
-        });
         let group = if o.group.is_empty() { String::new() } else { format!(" at {}", o.group) };
         if o.of == ConvergenceOf::Limit {
             let ext = o.grid.map_or("not computable (fewer than three levels, or equal values)".to_string(), |g| {
@@ -231,6 +223,14 @@ fn orders_md(orders: &[OrderFit]) -> String {
             });
             let _ = writeln!(s, "- Richardson extrapolation of `{}` along `{}`{group} from its three finest levels (Celik et al. 2008): {ext}.", o.quantity, o.axis);
         } else {
+            let ours = o.ours.map_or("not computable (fewer than two usable runs)".to_string(), |f| {
+                let se = match (f.std_error.is_finite(), f.ci95) {
+                    (true, Some([lo, hi])) => format!(" ± {} (95 % CI [{}, {}], Student t, {} dof)", sig(f.std_error, 3), sig(lo, 3), sig(hi, 3), f.points - 2),
+                    (true, None) => format!(" ± {}", sig(f.std_error, 3)),
+                    _ => " (standard error and 95 % CI not determined from two points)".into(),
+                };
+                format!("{}{se} over {} runs", sig(f.order, 3), f.points)
+            });
             let _ = writeln!(s, "- Observed order of `{}` along `{}`{group}: {ours}.", o.quantity, o.axis);
         }
         if o.levels.len() >= 2 {
