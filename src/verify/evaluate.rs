@@ -337,7 +337,41 @@ pub fn run_params(run: &RunResult) -> String {
     format!("{} {}", run_prefix(&run.run), solver_text(&run.summary))
 }
 
-/// Every summary row of a study: each metric of each run, then the observed orders.
+/// How the parameters of a fit's row for one level begin, and what a quote names
+/// it by: `level AXIS=SPACING[ at GROUP]`.
+pub fn level_prefix(axis: &str, spacing: f64, group: &str) -> String {
+    let at = if group.is_empty() { String::new() } else { format!(" at {group}") };
+    format!("level {axis}={spacing}{at}")
+}
+
+/// A fit's order per level (deal.II's table: ln of the ratio to the next coarser
+/// level over ln of their spacings' ratio), one row `level_order_QUANTITY` per
+/// level that has one; none for a limit, whose levels carry no order.
+fn level_rows(study: &Study, o: &OrderFit) -> Vec<SummaryRow> {
+    o.levels
+        .iter()
+        .zip(o.levels.iter().skip(1))
+        .filter_map(|(fine, coarse)| {
+            let order = fine.order?;
+            let params = format!(
+                "{}; order of {} from {}={} to {}: ln({}/{})/ln({}/{})",
+                level_prefix(&o.axis, fine.h, &o.group),
+                o.quantity,
+                o.axis,
+                coarse.h,
+                fine.h,
+                sig_trim(coarse.value.abs(), 4),
+                sig_trim(fine.value.abs(), 4),
+                coarse.h,
+                fine.h
+            );
+            Some(SummaryRow { study: study.name().into(), metric: format!("level_order_{}", o.metric), params, value: order, unit: "-".into(), reference: None, bound: None, pass: true, ci95: None })
+        })
+        .collect()
+}
+
+/// Every summary row of a study: each metric of each run, then per fit its
+/// orders per level and its observed order.
 pub fn summary_rows(study: &Study, profile: Profile, refs: &RefData, runs: &[RunResult], orders: &[OrderFit]) -> Vec<SummaryRow> {
     let mut rows = Vec::new();
     for run in runs {
@@ -357,6 +391,7 @@ pub fn summary_rows(study: &Study, profile: Profile, refs: &RefData, runs: &[Run
         }
     }
     for o in orders {
+        rows.extend(level_rows(study, o));
         let xs: Vec<String> = o.points.iter().map(|p| format!("{}", p.0)).collect();
         let sweep = format!("{} = [{}]{}", o.axis, xs.join(", "), if o.group.is_empty() { String::new() } else { format!(" at {}", o.group) });
         // a limit's rows name only its sweep; an error's its least-squares fit as well
@@ -523,7 +558,19 @@ of = "error"
         assert!(g.oscillatory, "{g:?}");
         let rows = summary_rows(&study, Profile::Quick, &refs, &runs, &fits);
         let names: Vec<&str> = rows.iter().map(|r| r.metric.as_str()).filter(|m| m.contains("order") || m.contains("richardson")).collect();
-        assert_eq!(names, ["richardson_rise_velocity_max", "gci_order_rise_velocity_max", "observed_order_rise_velocity_max_abs_error", "observed_order_rise_velocity_max_abs_error_std_error"]);
+        assert_eq!(names, [
+            "richardson_rise_velocity_max",
+            "gci_order_rise_velocity_max",
+            "level_order_rise_velocity_max_abs_error",
+            "level_order_rise_velocity_max_abs_error",
+            "observed_order_rise_velocity_max_abs_error",
+            "observed_order_rise_velocity_max_abs_error_std_error"
+        ]);
+        // one row per level with a coarser one, named by its spacing (a quote's selector)
+        let level: Vec<(&str, f64)> = rows.iter().filter(|r| r.metric.starts_with("level_order_")).map(|r| (r.params.as_str(), r.value)).collect();
+        assert!(level[0].0.starts_with("level numerics.dx=0.025; order of |rise_velocity_max − reference| from numerics.dx=0.05 to 0.025"), "{}", level[0].0);
+        assert!(level[1].0.starts_with("level numerics.dx=0.05;"), "{}", level[1].0);
+        assert!(level.iter().all(|(_, p)| (p - 2.0).abs() < 1e-9), "{level:?}");
         let fit = error.ours.expect("three errors fit");
         assert_eq!(fit.points, 3, "the run without a reference is left out");
         assert!((fit.order - 2.0).abs() < 1e-9, "order {}", fit.order);

@@ -10,7 +10,8 @@
 //!
 //! The fields are the study (`paper/` in front reads `paper/summary.json`), the
 //! metric and a selector: a run's folder name (the row whose parameters start
-//! `run NAME:`), `at …` (a sweep's group, as its convergence rows state it), or
+//! `run NAME:`), `at …` (a sweep's group, as its convergence rows state it),
+//! `level AXIS=SPACING[ at …]` (a fit's order at one level, `level_order_…`), or
 //! nothing when the study has one row of that metric. Bold (`**1.2**`) may close
 //! before the comment. The number holds when it is the row's value rounded to the
 //! digits printed: |printed − value| ≤ ½ unit of its last digit.
@@ -111,6 +112,8 @@ pub fn find<'a>(q: &Quote, rows: &'a [SummaryRow]) -> Result<&'a SummaryRow, Str
     }
     let hits: Vec<&SummaryRow> = if q.selector.is_empty() {
         of_metric
+    } else if q.selector.starts_with("level ") {
+        of_metric.into_iter().filter(|r| r.params.starts_with(&format!("{};", q.selector))).collect()
     } else if q.selector.starts_with("at ") {
         of_metric.into_iter().filter(|r| r.params.contains(&format!(" {};", q.selector)) || r.params.ends_with(&format!(" {}", q.selector))).collect()
     } else {
@@ -194,6 +197,20 @@ mod tests {
         assert!(check(&q("0.93", "o", "at walls=x"), &rows).is_err(), "the sign counts");
         assert!(check(&q("0.002", "m", ""), &rows).unwrap_err().message.contains("2 rows"));
         assert!(check(&q("0.002", "m", "c"), &rows).unwrap_err().message.contains("no row"));
+    }
+
+    #[test]
+    fn a_level_is_named_by_its_spacing_and_group() {
+        let rows = vec![
+            row("s", "level_order_e", "level numerics.dx=0.0125 at h=2; order of e from numerics.dx=0.025 to 0.0125", 1.31),
+            row("s", "level_order_e", "level numerics.dx=0.00625 at h=2; order of e from numerics.dx=0.0125 to 0.00625", 2.24),
+            row("s", "level_order_e", "level numerics.dx=0.0125 at h=2.4; order of e from numerics.dx=0.025 to 0.0125", 0.5),
+        ];
+        let q = |printed: &str, sel: &str| Quote { line: 1, printed: printed.into(), report: String::new(), study: "s".into(), metric: "level_order_e".into(), selector: sel.into() };
+        assert!(check(&q("1.31", "level numerics.dx=0.0125 at h=2"), &rows).is_ok());
+        assert!(check(&q("2.24", "level numerics.dx=0.00625 at h=2"), &rows).is_ok());
+        assert!(check(&q("0.50", "level numerics.dx=0.0125 at h=2.4"), &rows).is_ok(), "h=2 is not a prefix match of h=2.4");
+        assert!(check(&q("1.31", "level numerics.dx=0.0125"), &rows).unwrap_err().message.contains("no row"), "the group is part of the name");
     }
 
     #[test]
