@@ -17,6 +17,7 @@
 
 pub mod bench;
 pub mod case;
+pub mod cpu_time;
 pub mod error;
 pub mod integrator;
 pub mod kernel;

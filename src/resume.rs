@@ -40,6 +40,9 @@ pub struct LoopState {
     pub mass_start: BTreeMap<String, f64>,
     /// Wall time of the time loop so far [s].
     pub wall_s: f64,
+    /// CPU time of the run's threads in the time loop so far [s] (`cpu_time`).
+    #[serde(default)]
+    pub cpu_s: f64,
     /// The relaxation before t = 0, if the case asks for one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub relax: Option<crate::relax::RelaxSummary>,

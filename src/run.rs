@@ -13,6 +13,7 @@
 
 use crate::case::schema::DEFAULT_CHECKPOINTS_KEPT;
 use crate::case::{build, Case};
+use crate::cpu_time::pool_cpu_s;
 use crate::error::{Result, SphError};
 use crate::integrator::Integrator;
 use crate::output::frame_writer::OwnedColumn;
@@ -137,6 +138,9 @@ struct Session<'a> {
     /// Wall time of earlier sessions of this run [s] (a resumed run).
     wall_before: f64,
     start: Instant,
+    /// CPU time of earlier sessions [s], and the pool's CPU clock at this one's start.
+    cpu_before: f64,
+    cpu_start: f64,
     /// Step and instant of the last checkpoint (or of the start).
     last_checkpoint: (u64, Instant),
 }
@@ -149,7 +153,7 @@ impl<'a> Session<'a> {
         frames.vtu = opts.vtu;
         let mut integ = Integrator::new(&p, &params);
         integ.watch_domain(case.domain);
-        let relax_start = Instant::now();
+        let (relax_start, relax_cpu_start) = (Instant::now(), pool_cpu_s());
         let relax = crate::relax::relax(case, &mut p, &mut integ, &params)?;
         crate::rates::update_pressure(&mut p, &params);
         write_frame(&mut frames, &mut integ, &p, &params)?;
@@ -162,6 +166,7 @@ impl<'a> Session<'a> {
             mass_start: per_phase(|ph| p.total_mass(ph), &Phase::FLUIDS),
             // the relaxation's wall time counts towards the run's
             wall_s: if relax.is_some() { relax_start.elapsed().as_secs_f64() } else { 0.0 },
+            cpu_s: if relax.is_some() { pool_cpu_s() - relax_cpu_start } else { 0.0 },
             relax,
             dt_limited_by: Default::default(),
         };
@@ -184,12 +189,16 @@ impl<'a> Session<'a> {
     fn assemble(case: &'a Case, opts: &'a RunOptions, params: SolverParams, p: Particles, integ: Integrator, frames: FrameWriter, state: LoopState) -> Self {
         let now = Instant::now();
         let step = integ.step;
-        let wall_before = state.wall_s;
-        Self { case, opts, params, p, integ, frames, state, wall_before, start: now, last_checkpoint: (step, now) }
+        let (wall_before, cpu_before) = (state.wall_s, state.cpu_s);
+        Self { case, opts, params, p, integ, frames, state, wall_before, start: now, cpu_before, cpu_start: pool_cpu_s(), last_checkpoint: (step, now) }
     }
 
     fn wall_s(&self) -> f64 {
         self.wall_before + self.start.elapsed().as_secs_f64()
+    }
+
+    fn cpu_s(&self) -> f64 {
+        self.cpu_before + pool_cpu_s() - self.cpu_start
     }
 
     /// Write a checkpoint if one is due.
@@ -205,6 +214,7 @@ impl<'a> Session<'a> {
         self.frames.flush()?;
         self.state.frames = self.frames.entries().to_vec();
         self.state.wall_s = self.wall_s();
+        self.state.cpu_s = self.cpu_s();
         let identity = crate::resume::case_identity(self.case);
         let c = Checkpoint {
             code_version: checkpoint::code_version(),
@@ -265,7 +275,7 @@ impl<'a> Session<'a> {
         Ok(failure)
     }
 
-    fn summary(&self, failure: Option<&SphError>, wall_s: f64) -> RunSummary {
+    fn summary(&self, failure: Option<&SphError>, wall_s: f64, cpu_s: f64) -> RunSummary {
         let (p, integ) = (&self.p, &self.integ);
         RunSummary {
             case: self.case.case.name.clone(),
@@ -278,6 +288,7 @@ impl<'a> Session<'a> {
             dt_max: self.state.dt_max,
             wall_s,
             threads: rayon::current_num_threads(),
+            cpu_s: Some(cpu_s),
             // the relaxation's steps are in the wall time, so they count here too
             particle_steps_per_s: if wall_s > 0.0 { p.n_fluid as f64 * (integ.step + self.state.relax.map_or(0, |r| r.steps)) as f64 / wall_s } else { 0.0 },
             mass_start: self.state.mass_start.clone(),
@@ -308,8 +319,8 @@ pub fn run_case(case: &Case, file: &str, opts: &RunOptions) -> Result<RunOutcome
     }
     // every frame on disk before run.json names them; the wait is run time
     s.frames.flush()?;
-    let wall_s = s.wall_s();
-    let summary = s.summary(failure.as_ref(), wall_s);
+    let (wall_s, cpu_s) = (s.wall_s(), s.cpu_s());
+    let summary = s.summary(failure.as_ref(), wall_s, cpu_s);
     summary.write(&opts.out)?;
     match failure {
         Some(e) => Err(e),

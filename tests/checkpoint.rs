@@ -1,6 +1,7 @@
 //! Checkpoints and resume, through the `sph` binary: a run killed with SIGKILL
 //! partway and resumed ends bit for bit where an uninterrupted run ends (every
-//! frame file, the pvd collection and run.json but its timings), on 1 and 2
+//! frame file, the pvd collection and run.json but its timings, whose CPU time is
+//! recorded), on 1 and 2
 //! threads, with checkpoints by step count and by wall time, and with the
 //! Adami walls and surface tension on, and with a diffusing solute; a damaged newest
 //! checkpoint is skipped; a checkpoint of another case or code version is
@@ -89,7 +90,7 @@ fn outputs(out: &Path) -> Vec<(String, Vec<u8>)> {
         v.push(("frames.pvd".into(), pvd));
     }
     let mut s = RunSummary::read(out).unwrap();
-    (s.wall_s, s.particle_steps_per_s, s.threads) = (0.0, 0.0, 0);
+    (s.wall_s, s.particle_steps_per_s, s.threads, s.cpu_s) = (0.0, 0.0, 0, None);
     v.push(("run.json (no timings)".into(), serde_json::to_vec_pretty(&s).unwrap()));
     v
 }
@@ -102,10 +103,19 @@ fn assert_same(a: &[(String, Vec<u8>)], b: &[(String, Vec<u8>)], what: &str) {
     }
 }
 
+/// run.json's CPU time: recorded, and no more than its threads' wall time (with
+/// the clocks' granularity).
+fn assert_cpu_time(out: &Path, threads: usize) {
+    let s = RunSummary::read(out).unwrap();
+    let most = s.wall_s * threads as f64 * 1.02 + 0.01;
+    assert!(s.cpu_s.is_some_and(|c| c > 0.0 && c <= most), "{}: cpu_s {:?} on {threads} threads, wall {} s", out.display(), s.cpu_s, s.wall_s);
+}
+
 /// The outputs of an uninterrupted run in `root/reference`.
 fn reference(case: &Path, root: &Path, threads: usize, extra: &[&str]) -> Vec<(String, Vec<u8>)> {
     let reference = root.join("reference");
     ok(&finish(sph(case, "--out", &reference, threads, extra)));
+    assert_cpu_time(&reference, threads);
     assert!(!reference.join(checkpoint::DIR_NAME).exists(), "a finished run deletes its checkpoints");
     outputs(&reference)
 }
@@ -121,11 +131,17 @@ fn kill_and_resume_case(case: &Path, root: &Path, threads: usize, extra: &[&str]
     let expected = reference(case, root, threads, extra);
     let killed = root.join("killed");
     start_and_kill(case, &killed, threads, extra);
+    let (_, newest) = checkpoint::list(&killed).unwrap().last().unwrap().clone();
+    let saved: Checkpoint<serde_json::Value> = checkpoint::decode(&std::fs::read(&newest).unwrap()).unwrap();
+    let cpu_saved = saved.state["run"]["cpu_s"].as_f64().unwrap();
     ok(&finish(sph(case, "--resume", &killed, threads, extra)));
     let got = outputs(&killed);
     assert_same(&expected, &got, &format!("{name}: resumed after SIGKILL"));
     let s = RunSummary::read(&killed).unwrap();
     assert_eq!((s.status.as_str(), s.frames), ("ok", 7));
+    // the CPU time before the checkpoint is carried over, as the wall time is
+    assert_cpu_time(&killed, threads);
+    assert!(cpu_saved > 0.0 && s.cpu_s.unwrap() > cpu_saved, "{name}: cpu_s {:?} after a checkpoint at {cpu_saved} s", s.cpu_s);
 }
 
 #[test]

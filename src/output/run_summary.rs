@@ -28,6 +28,11 @@ pub struct RunSummary {
     pub wall_s: f64,
     /// Worker threads used.
     pub threads: usize,
+    /// CPU time of those threads in the time loop [s] (`cpu_time::pool_cpu_s`;
+    /// the frame writer's thread not counted). Absent in a run.json written
+    /// before it existed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cpu_s: Option<f64>,
     /// Fluid particle-steps per second of wall time.
     pub particle_steps_per_s: f64,
     /// Mass per fluid phase [kg/m] at start and end.
@@ -84,6 +89,7 @@ pub(crate) mod tests {
             dt_max: 0.05,
             wall_s: 1.0,
             threads: 1,
+            cpu_s: Some(1.0),
             particle_steps_per_s: 1.0,
             mass_start: BTreeMap::new(),
             mass_end: BTreeMap::new(),

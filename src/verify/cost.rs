@@ -55,7 +55,7 @@ pub struct RunCost {
     pub steps_estimate: f64,
     pub evaluations_per_step: f64,
     pub standing: Standing,
-    /// The finished run's steps (relaxation included) and CPU time [s] (wall × threads), when finished.
+    /// The finished run's steps (relaxation included) and CPU time [s] ([`cpu_seconds`]), when finished.
     pub done: Option<(u64, f64)>,
 }
 
@@ -77,9 +77,11 @@ impl RunCost {
     }
 }
 
-/// CPU time of a finished run [s]: its wall time × its threads.
+/// CPU time of a finished run [s]: its threads' own, or, in a run.json written
+/// before that was recorded, its wall time × its threads (too much where other
+/// work shared the cores).
 fn cpu_seconds(s: &RunSummary) -> f64 {
-    s.wall_s * s.threads.max(1) as f64
+    s.cpu_s.filter(|c| *c > 0.0).unwrap_or(s.wall_s * s.threads.max(1) as f64)
 }
 
 /// Particle-evaluations of a finished run (its relaxation included).
@@ -161,7 +163,7 @@ pub fn render(profile: Profile, costs: &[RunCost], rates: &dyn Fn(&str) -> Optio
         "Estimated steps: (t_end + relaxation) / Δt of the first step from the set-up (at rest, so a lower bound where the flow speeds up). \
          CPU time: particle-evaluations / the rate per thread of the same study's finished runs (all studies' rate where none is finished). \
          Left: the runs to run, whole, and a checkpointed run's steps after its checkpoint. \
-         A finished run's row also shows its steps and CPU time (wall × threads).\n"
+         A finished run's row also shows its steps and CPU time (its threads' own where its run.json records it, else wall × threads).\n"
     );
     let _ = writeln!(s, "| study | run | fluid particles | t_end [s] | relaxation [s] | Δt(0) [s] | steps (est.) | evaluations/step | standing | CPU (est.) [h] | steps (done) | CPU (done) [h] |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");

@@ -598,6 +598,7 @@ fn write_timings(c: &Ctx) -> Result<Vec<(String, String)>> {
             "dt_max [s]",
             "wall_s [s]",
             "threads",
+            "cpu_s [s]",
             "particle_steps_per_s [1/s]",
             "particles_water",
             "particles_air",
@@ -620,6 +621,7 @@ fn write_timings(c: &Ctx) -> Result<Vec<(String, String)>> {
             csv_num(s.dt_max),
             csv_num(s.wall_s),
             s.threads.to_string(),
+            s.cpu_s.map_or(String::new(), csv_num),
             csv_num(s.particle_steps_per_s),
             count("water"),
             count("air"),
@@ -630,7 +632,7 @@ fn write_timings(c: &Ctx) -> Result<Vec<(String, String)>> {
         ]);
     }
     Ok(vec![(
-        "run statistics and wall time (CSV; wall time varies between machines)".into(),
+        "run statistics, wall and CPU time (CSV; the times vary between machines; CPU time: the run's threads' own, absent for runs made before it was recorded)".into(),
         c.write("timings.csv", &t.to_csv())?,
     )])
 }
