@@ -1,5 +1,6 @@
 //! The machine a benchmark ran on: CPU model (`/proc/cpuinfo`), cores, the load
-//! average just before measuring (`/proc/loadavg`), free memory
+//! average just before measuring (`/proc/loadavg`), the cores' busy share over a
+//! short window (`/proc/stat`), free memory
 //! (`/proc/meminfo`), the code's commit and the date.
 
 use crate::report::meta::{git_commit, report_date};
@@ -35,6 +36,27 @@ pub fn load_average() -> [f64; 3] {
     [v.next().unwrap_or(f64::NAN), v.next().unwrap_or(f64::NAN), v.next().unwrap_or(f64::NAN)]
 }
 
+/// Busy and total jiffies of all cores from `/proc/stat`'s `cpu` line: busy is
+/// user + nice + system + irq + softirq (idle, iowait and steal are not).
+fn cpu_jiffies(stat: &str) -> Option<(u64, u64)> {
+    let line = stat.lines().find(|l| l.starts_with("cpu "))?;
+    let v: Vec<u64> = line.split_whitespace().skip(1).map(|w| w.parse().ok()).collect::<Option<_>>()?;
+    let at = |k: usize| v.get(k).copied().unwrap_or(0);
+    let busy = at(0) + at(1) + at(2) + at(5) + at(6);
+    Some((busy, busy + at(3) + at(4) + at(7)))
+}
+
+/// The share of all cores that other processes kept busy over `window` [-]
+/// (call it while this process idles); None without `/proc/stat`.
+pub fn busy_share(window: std::time::Duration) -> Option<f64> {
+    let read = || std::fs::read_to_string("/proc/stat").ok().and_then(|s| cpu_jiffies(&s));
+    let a = read()?;
+    std::thread::sleep(window);
+    let b = read()?;
+    let total = b.1.checked_sub(a.1)?;
+    (total > 0).then(|| b.0.saturating_sub(a.0) as f64 / total as f64)
+}
+
 /// Available memory [B] (`MemAvailable`), if known.
 pub fn available_memory() -> Option<u64> {
     let s = std::fs::read_to_string("/proc/meminfo").ok()?;
@@ -58,6 +80,14 @@ impl Machine {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[test]
+    fn busy_jiffies_leave_out_idle_iowait_and_steal() {
+        // user nice system idle iowait irq softirq steal guest guest_nice
+        let stat = "cpu  100 20 30 800 40 5 5 70 0 0\ncpu0 50 10 15 400 20 2 3 35 0 0\n";
+        assert_eq!(cpu_jiffies(stat), Some((160, 1070)));
+        assert_eq!(cpu_jiffies("intr 1 2\n"), None);
+    }
+
     #[test]
     fn describes_this_machine() {
         let m = Machine::now();

@@ -166,13 +166,23 @@ fn bench_cases(a: &BenchArgs, rounds: usize, pysph_cmd: Option<String>) -> Resul
     use twophase_sph::bench::cases::{time_cases, CasesSpec, Peer, DEFAULT_CASES};
     use twophase_sph::bench::cases_report::{write, CasesReport};
     let machine = Machine::now();
+    // other processes' share of the cores, before anything of ours runs
+    let busy_before = twophase_sph::bench::machine::busy_share(std::time::Duration::from_secs(1));
     let peer_case = "dam_break_pysph";
     let peer = pysph_cmd.map(|c| Peer { name: "PySPH 1.0b2".into(), case: peer_case.into(), command: c.split_whitespace().map(String::from).collect(), parallel_flag: "--openmp".into() });
     let exe = std::env::current_exe().map_err(|e| SphError::Usage(format!("cannot find the sph binary: {e}")))?;
     let scratch = std::env::temp_dir().join(format!("sph_bench_cases_{}", std::process::id()));
     let has_peer = peer.is_some();
     let spec = CasesSpec { cases: DEFAULT_CASES.to_vec(), threads: a.threads.clone(), rounds, exe, peer, scratch: scratch.clone() };
-    println!("# {} cores, {}, load average {:.2} {:.2} {:.2}", machine.cores, machine.cpu_model, machine.load_before[0], machine.load_before[1], machine.load_before[2]);
+    println!(
+        "# {} cores, {}, load average {:.2} {:.2} {:.2}, other processes' share of the cores {}",
+        machine.cores,
+        machine.cpu_model,
+        machine.load_before[0],
+        machine.load_before[1],
+        machine.load_before[2],
+        busy_before.map_or("unknown".into(), |b| format!("{:.0} %", 100.0 * b))
+    );
     println!("{:>20} {:>12} {:>7} {:>5} {:>9} {:>8} {:>8} {:>8} {:>10}", "case", "code", "threads", "round", "wall [s]", "user [s]", "sys [s]", "steps", "vol. csw");
     let runs = time_cases(&spec, |r| {
         println!(
@@ -192,7 +202,7 @@ fn bench_cases(a: &BenchArgs, rounds: usize, pysph_cmd: Option<String>) -> Resul
     let runs = runs?;
     if let Some(dir) = &a.report {
         let load_after = twophase_sph::bench::machine::load_average();
-        write(dir, &CasesReport { machine: &machine, load_after, rounds, runs: &runs, peer_case: has_peer.then_some(peer_case) })?;
+        write(dir, &CasesReport { machine: &machine, load_after, busy_before, rounds, runs: &runs, peer_case: has_peer.then_some(peer_case) })?;
         eprintln!("wrote {}", dir.join("performance/cases.md").display());
     }
     Ok(())
