@@ -339,7 +339,7 @@ pub fn run_params(run: &RunResult) -> String {
 
 /// How the parameters of a fit's row for one level begin, and what a quote names
 /// it by: `level AXIS=SPACING[ at GROUP]`.
-pub fn level_prefix(axis: &str, spacing: f64, group: &str) -> String {
+fn level_prefix(axis: &str, spacing: f64, group: &str) -> String {
     let at = if group.is_empty() { String::new() } else { format!(" at {group}") };
     format!("level {axis}={spacing}{at}")
 }
