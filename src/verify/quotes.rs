@@ -12,7 +12,8 @@
 //! metric and a selector: a run's folder name (the row whose parameters start
 //! `run NAME:`), `at …` (a sweep's group, as its convergence rows state it),
 //! `level AXIS=SPACING[ at …]` (a fit's order at one level, `level_order_…`), or
-//! nothing when the study has one row of that metric. Bold (`**1.2**`) may close
+//! nothing when the study has one row of that metric. A metric ending in
+//! `.ci95_low` or `.ci95_high` names that end of the row's 95 % interval. Bold (`**1.2**`) may close
 //! before the comment. The number holds when it is the row's value rounded to the
 //! digits printed: |printed − value| ≤ ½ unit of its last digit.
 
@@ -104,11 +105,21 @@ fn half_unit(printed: &str) -> f64 {
     0.5 * 10f64.powi(exp - decimals)
 }
 
+/// Suffixes of a quote's metric that name an end of the row's 95 % confidence
+/// interval (`observed_order_X.ci95_low`) instead of its value, with the end's index.
+const CI_ENDS: [(&str, usize); 2] = [(".ci95_low", 0), (".ci95_high", 1)];
+
+/// A quote's metric without a [`CI_ENDS`] suffix, and the end it names.
+fn split_ci(metric: &str) -> (&str, Option<usize>) {
+    CI_ENDS.iter().find_map(|(suffix, k)| metric.strip_suffix(suffix).map(|m| (m, Some(*k)))).unwrap_or((metric, None))
+}
+
 /// The row a quote names, or why none is.
 pub fn find<'a>(q: &Quote, rows: &'a [SummaryRow]) -> Result<&'a SummaryRow, String> {
-    let of_metric: Vec<&SummaryRow> = rows.iter().filter(|r| r.study == q.study && r.metric == q.metric).collect();
+    let metric = split_ci(&q.metric).0;
+    let of_metric: Vec<&SummaryRow> = rows.iter().filter(|r| r.study == q.study && r.metric == metric).collect();
     if of_metric.is_empty() {
-        return Err(format!("no row `{}` in study `{}`", q.metric, q.study));
+        return Err(format!("no row `{metric}` in study `{}`", q.study));
     }
     let hits: Vec<&SummaryRow> = if q.selector.is_empty() {
         of_metric
@@ -131,14 +142,18 @@ pub fn check(q: &Quote, rows: &[SummaryRow]) -> Result<(), Stale> {
     let stale = |message| Stale { line: q.line, message };
     let row = find(q, rows).map_err(stale)?;
     let printed: f64 = q.printed.parse().map_err(|_| stale(format!("`{}` is not a number", q.printed)))?;
-    if !row.value.is_finite() {
+    let value = match split_ci(&q.metric).1 {
+        None => row.value,
+        Some(k) => row.ci95.map_or(f64::NAN, |c| c[k]),
+    };
+    if !value.is_finite() {
         return Err(stale(format!("{} printed, the report's row has no value ({} {} {})", q.printed, q.study, q.metric, q.selector)));
     }
     let tolerance = half_unit(&q.printed) * (1.0 + 1e-9);
-    if (printed - row.value).abs() <= tolerance {
+    if (printed - value).abs() <= tolerance {
         Ok(())
     } else {
-        Err(stale(format!("{} printed, the report has {} ({} {} {})", q.printed, row.value, q.study, q.metric, q.selector)))
+        Err(stale(format!("{} printed, the report has {} ({} {} {})", q.printed, value, q.study, q.metric, q.selector)))
     }
 }
 
@@ -197,6 +212,18 @@ mod tests {
         assert!(check(&q("0.93", "o", "at walls=x"), &rows).is_err(), "the sign counts");
         assert!(check(&q("0.002", "m", ""), &rows).unwrap_err().message.contains("2 rows"));
         assert!(check(&q("0.002", "m", "c"), &rows).unwrap_err().message.contains("no row"));
+    }
+
+    #[test]
+    fn a_confidence_interval_end_is_named_by_a_suffix() {
+        let with_ci = SummaryRow { ci95: Some([0.571, 1.638]), ..row("s", "observed_order_e", "numerics.dx = [1, 2] at g=1; slope", 1.11) };
+        let rows = vec![with_ci, row("s", "observed_order_f", "numerics.dx = [1, 2] at g=1; slope", 0.5)];
+        let q = |printed: &str, metric: &str| Quote { line: 1, printed: printed.into(), report: String::new(), study: "s".into(), metric: metric.into(), selector: "at g=1".into() };
+        assert!(check(&q("1.11", "observed_order_e"), &rows).is_ok());
+        assert!(check(&q("0.57", "observed_order_e.ci95_low"), &rows).is_ok());
+        assert!(check(&q("1.64", "observed_order_e.ci95_high"), &rows).is_ok());
+        assert!(check(&q("1.11", "observed_order_e.ci95_high"), &rows).is_err(), "the end, not the value");
+        assert!(check(&q("0.5", "observed_order_f.ci95_low"), &rows).unwrap_err().message.contains("no value"), "a row without an interval");
     }
 
     #[test]
