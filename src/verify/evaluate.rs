@@ -337,11 +337,22 @@ pub fn run_params(run: &RunResult) -> String {
     format!("{} {}", run_prefix(&run.run), solver_text(&run.summary))
 }
 
+impl OrderFit {
+    /// ` at GROUP`, or "" when the axis is the group's only coordinate: how the
+    /// fit's rows and lines name its group.
+    pub fn at_group(&self) -> String {
+        if self.group.is_empty() {
+            String::new()
+        } else {
+            format!(" at {}", self.group)
+        }
+    }
+}
+
 /// How the parameters of a fit's row for one level begin, and what a quote names
 /// it by: `level AXIS=SPACING[ at GROUP]`.
-fn level_prefix(axis: &str, spacing: f64, group: &str) -> String {
-    let at = if group.is_empty() { String::new() } else { format!(" at {group}") };
-    format!("level {axis}={spacing}{at}")
+fn level_prefix(o: &OrderFit, spacing: f64) -> String {
+    format!("level {}={spacing}{}", o.axis, o.at_group())
 }
 
 /// A fit's order per level (deal.II's table: ln of the ratio to the next coarser
@@ -355,7 +366,7 @@ fn level_rows(study: &Study, o: &OrderFit) -> Vec<SummaryRow> {
             let order = fine.order?;
             let params = format!(
                 "{}; order of {} from {}={} to {}: ln({}/{})/ln({}/{})",
-                level_prefix(&o.axis, fine.h, &o.group),
+                level_prefix(o, fine.h),
                 o.quantity,
                 o.axis,
                 coarse.h,
@@ -393,7 +404,7 @@ pub fn summary_rows(study: &Study, profile: Profile, refs: &RefData, runs: &[Run
     for o in orders {
         rows.extend(level_rows(study, o));
         let xs: Vec<String> = o.points.iter().map(|p| format!("{}", p.0)).collect();
-        let sweep = format!("{} = [{}]{}", o.axis, xs.join(", "), if o.group.is_empty() { String::new() } else { format!(" at {}", o.group) });
+        let sweep = format!("{} = [{}]{}", o.axis, xs.join(", "), o.at_group());
         // a limit's rows name only its sweep; an error's its least-squares fit as well
         let params = match o.ours {
             Some(fit) => format!("{sweep}; least-squares slope of log {} vs log {} over {} runs", o.quantity, o.axis, fit.points),

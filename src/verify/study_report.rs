@@ -215,7 +215,7 @@ fn orders_md(orders: &[OrderFit]) -> String {
         let _ = writeln!(s, "- `{q}` along `{a}`: nothing to fit in {n} group{} (one usable run or none in each).", if n == 1 { "" } else { "s" });
     }
     for o in orders.iter().filter(|o| !empty(o)) {
-        let group = if o.group.is_empty() { String::new() } else { format!(" at {}", o.group) };
+        let group = o.at_group();
         if o.of == ConvergenceOf::Limit {
             let ext = o.grid.map_or("not computable (fewer than three levels, or equal values)".to_string(), |g| {
                 let osc = if g.oscillatory { "; the values oscillate, so it is not reliable" } else { "" };
@@ -430,7 +430,7 @@ fn paper_vs_code_table(c: &Ctx, orders: &[OrderFit]) -> Table {
         let where_ = format!(
             "{} sweep{}",
             o.axis,
-            if o.group.is_empty() { String::new() } else { format!(" at {}", o.group) }
+            o.at_group()
         );
         t.push(vec![
             format!("observed order of {}", o.quantity),
