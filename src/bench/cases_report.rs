@@ -102,8 +102,9 @@ fn table(runs: &[CaseRun]) -> String {
     t.to_markdown()
 }
 
-/// The speed criteria, each with its measured value (None: not measured).
-pub fn criteria(runs: &[CaseRun], peer_case: Option<&str>) -> Vec<(String, Option<f64>, Option<bool>)> {
+/// The speed criteria, each with its measured value (None: not measured), its
+/// verdict and whether it is a speed-up over threads (not judged on a busy machine).
+pub fn criteria(runs: &[CaseRun], peer_case: Option<&str>) -> Vec<(String, Option<f64>, Option<bool>, bool)> {
     let best: Vec<CaseRun> = fastest(runs).into_iter().map(|(r, _)| r).collect();
     let wall = |case: &str, ours: bool, t: usize| best.iter().find(|r| r.case == case && (r.code == "ours") == ours && r.threads == t).map(|r| r.usage.wall_s);
     let mut out = Vec::new();
@@ -112,14 +113,14 @@ pub fn criteria(runs: &[CaseRun], peer_case: Option<&str>) -> Vec<(String, Optio
         let ours = best.iter().filter(|r| r.code == "ours" && r.threads == 1 && (r.case == peer || r.case.starts_with(&format!("{peer}, "))));
         for case in ours.map(|r| r.case.as_str()) {
             let ratio = wall(case, true, 1).zip(wall(peer, false, 1)).map(|(o, p)| o / p);
-            out.push((format!("{case}: our 1-thread wall time / the peer's serial ≤ {:.3}", PEER_RATIO_MAX), ratio, ratio.map(|r| r <= PEER_RATIO_MAX)));
+            out.push((format!("{case}: our 1-thread wall time / the peer's serial ≤ {:.3}", PEER_RATIO_MAX), ratio, ratio.map(|r| r <= PEER_RATIO_MAX), false));
             let s = wall(case, true, 1).zip(wall(case, true, 2)).map(|(a, b)| a / b);
-            out.push((format!("{case}: our speed-up 1 → 2 threads ≥ {TWO_THREAD_SPEEDUP_MIN}"), s, s.map(|s| s >= TWO_THREAD_SPEEDUP_MIN)));
+            out.push((format!("{case}: our speed-up 1 → 2 threads ≥ {TWO_THREAD_SPEEDUP_MIN}"), s, s.map(|s| s >= TWO_THREAD_SPEEDUP_MIN), true));
         }
     }
     for r in best.iter().filter(|r| r.code == "ours" && r.threads == 1) {
         let s = switches_per_step(r);
-        out.push((format!("{}: voluntary context switches per step on 1 thread ≤ {SWITCHES_PER_STEP_MAX}", r.case), s, s.map(|s| s <= SWITCHES_PER_STEP_MAX)));
+        out.push((format!("{}: voluntary context switches per step on 1 thread ≤ {SWITCHES_PER_STEP_MAX}", r.case), s, s.map(|s| s <= SWITCHES_PER_STEP_MAX), false));
     }
     out
 }
@@ -151,9 +152,9 @@ fn markdown(r: &CasesReport) -> String {
     s.push_str(&table(r.runs));
     s.push_str("\n## Criteria (speed issue)\n\n| criterion | measured | verdict |\n|---|---|---|\n");
     let idle = r.busy_before.is_none_or(|b| b <= BUSY_SHARE_MAX);
-    for (what, v, pass) in criteria(r.runs, r.peer_case) {
+    for (what, v, pass, over_threads) in criteria(r.runs, r.peer_case) {
         // a speed-up over threads measured beside other work is not judged
-        let verdict = if what.contains("speed-up") && !idle { NOT_JUDGED } else { verdict_text(pass) };
+        let verdict = if over_threads && !idle { NOT_JUDGED } else { verdict_text(pass) };
         s.push_str(&format!("| {what} | {} | {verdict} |\n", opt(v)));
     }
     s
