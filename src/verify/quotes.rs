@@ -34,7 +34,10 @@ pub struct Quote {
     /// Report folder below the report root ("" for the standard report, "paper").
     pub report: String,
     pub study: String,
+    /// The row's metric (without a [`CI_ENDS`] suffix).
     pub metric: String,
+    /// Which end of the row's 95 % interval is quoted ([`CI_ENDS`]), or `None` for its value.
+    pub ci_end: Option<usize>,
     /// Run name, `at …` group, or "" for the study's only row of the metric.
     pub selector: String,
 }
@@ -79,7 +82,8 @@ fn parse_quote(line: usize, before: &str, body: &str) -> Result<Quote, String> {
     };
     let selector = words.next().unwrap_or("").trim().to_string();
     let (report, study) = study.split_once('/').unwrap_or(("", study));
-    Ok(Quote { line, printed, report: report.into(), study: study.into(), metric: metric.into(), selector })
+    let (metric, ci_end) = split_ci(metric);
+    Ok(Quote { line, printed, report: report.into(), study: study.into(), metric: metric.into(), ci_end, selector })
 }
 
 /// The number that ends `before` (after any closing `**` and spaces).
@@ -114,12 +118,19 @@ fn split_ci(metric: &str) -> (&str, Option<usize>) {
     CI_ENDS.iter().find_map(|(suffix, k)| metric.strip_suffix(suffix).map(|m| (m, Some(*k)))).unwrap_or((metric, None))
 }
 
+impl Quote {
+    /// The metric as the comment names it (with its interval suffix, if any).
+    fn named_metric(&self) -> String {
+        let suffix = CI_ENDS.iter().find(|(_, k)| Some(*k) == self.ci_end).map_or("", |(s, _)| s);
+        format!("{}{suffix}", self.metric)
+    }
+}
+
 /// The row a quote names, or why none is.
 pub fn find<'a>(q: &Quote, rows: &'a [SummaryRow]) -> Result<&'a SummaryRow, String> {
-    let metric = split_ci(&q.metric).0;
-    let of_metric: Vec<&SummaryRow> = rows.iter().filter(|r| r.study == q.study && r.metric == metric).collect();
+    let of_metric: Vec<&SummaryRow> = rows.iter().filter(|r| r.study == q.study && r.metric == q.metric).collect();
     if of_metric.is_empty() {
-        return Err(format!("no row `{metric}` in study `{}`", q.study));
+        return Err(format!("no row `{}` in study `{}`", q.metric, q.study));
     }
     let hits: Vec<&SummaryRow> = if q.selector.is_empty() {
         of_metric
@@ -132,8 +143,8 @@ pub fn find<'a>(q: &Quote, rows: &'a [SummaryRow]) -> Result<&'a SummaryRow, Str
     };
     match hits.as_slice() {
         [one] => Ok(one),
-        [] => Err(format!("no row `{}` of study `{}` matches `{}`", q.metric, q.study, q.selector)),
-        many => Err(format!("{} rows `{}` of study `{}` match `{}`: name the run or group", many.len(), q.metric, q.study, q.selector)),
+        [] => Err(format!("no row `{}` of study `{}` matches `{}`", q.named_metric(), q.study, q.selector)),
+        many => Err(format!("{} rows `{}` of study `{}` match `{}`: name the run or group", many.len(), q.named_metric(), q.study, q.selector)),
     }
 }
 
@@ -142,18 +153,18 @@ pub fn check(q: &Quote, rows: &[SummaryRow]) -> Result<(), Stale> {
     let stale = |message| Stale { line: q.line, message };
     let row = find(q, rows).map_err(stale)?;
     let printed: f64 = q.printed.parse().map_err(|_| stale(format!("`{}` is not a number", q.printed)))?;
-    let value = match split_ci(&q.metric).1 {
+    let value = match q.ci_end {
         None => row.value,
         Some(k) => row.ci95.map_or(f64::NAN, |c| c[k]),
     };
     if !value.is_finite() {
-        return Err(stale(format!("{} printed, the report's row has no value ({} {} {})", q.printed, q.study, q.metric, q.selector)));
+        return Err(stale(format!("{} printed, the report's row has no value ({} {} {})", q.printed, q.study, q.named_metric(), q.selector)));
     }
     let tolerance = half_unit(&q.printed) * (1.0 + 1e-9);
     if (printed - value).abs() <= tolerance {
         Ok(())
     } else {
-        Err(stale(format!("{} printed, the report has {} ({} {} {})", q.printed, value, q.study, q.metric, q.selector)))
+        Err(stale(format!("{} printed, the report has {} ({} {} {})", q.printed, value, q.study, q.named_metric(), q.selector)))
     }
 }
 
@@ -190,6 +201,11 @@ mod tests {
         SummaryRow { study: study.into(), metric: metric.into(), params: params.into(), value, unit: "-".into(), reference: None, bound: None, pass: true, ci95: None }
     }
 
+    /// The quote of `printed` naming `metric` (interval suffix allowed) at `selector` in study `s`.
+    fn quote(printed: &str, metric: &str, selector: &str) -> Quote {
+        parse_quote(1, &format!("value {printed}"), &format!("s {metric} {selector}")).expect("a well-formed quote")
+    }
+
     #[test]
     fn reads_number_study_metric_and_selector() {
         let text = "speed **0.0020**<!-- summary s max_speed_end dx_0.02__model_riemann --> m/s and −0.93<!-- summary paper/s order at walls=riemann -->";
@@ -203,7 +219,7 @@ mod tests {
     #[test]
     fn a_number_holds_to_its_printed_digits() {
         let rows = vec![row("s", "m", "run a: dx=1", 0.00195), row("s", "m", "run b: dx=2", 1.5e-5), row("s", "o", "numerics.dx = [1, 2] at walls=x; slope", -0.925)];
-        let q = |printed: &str, metric: &str, sel: &str| Quote { line: 1, printed: printed.into(), report: String::new(), study: "s".into(), metric: metric.into(), selector: sel.into() };
+        let q = quote;
         assert!(check(&q("0.0020", "m", "a"), &rows).is_ok());
         assert!(check(&q("0.0019", "m", "a"), &rows).is_ok());
         assert!(check(&q("0.0021", "m", "a"), &rows).is_err());
@@ -218,7 +234,7 @@ mod tests {
     fn a_confidence_interval_end_is_named_by_a_suffix() {
         let with_ci = SummaryRow { ci95: Some([0.571, 1.638]), ..row("s", "observed_order_e", "numerics.dx = [1, 2] at g=1; slope", 1.11) };
         let rows = vec![with_ci, row("s", "observed_order_f", "numerics.dx = [1, 2] at g=1; slope", 0.5)];
-        let q = |printed: &str, metric: &str| Quote { line: 1, printed: printed.into(), report: String::new(), study: "s".into(), metric: metric.into(), selector: "at g=1".into() };
+        let q = |printed: &str, metric: &str| quote(printed, metric, "at g=1");
         assert!(check(&q("1.11", "observed_order_e"), &rows).is_ok());
         assert!(check(&q("0.57", "observed_order_e.ci95_low"), &rows).is_ok());
         assert!(check(&q("1.64", "observed_order_e.ci95_high"), &rows).is_ok());
@@ -233,7 +249,7 @@ mod tests {
             row("s", "level_order_e", "level numerics.dx=0.00625 at h=2; order of e from numerics.dx=0.0125 to 0.00625", 2.24),
             row("s", "level_order_e", "level numerics.dx=0.0125 at h=2.4; order of e from numerics.dx=0.025 to 0.0125", 0.5),
         ];
-        let q = |printed: &str, sel: &str| Quote { line: 1, printed: printed.into(), report: String::new(), study: "s".into(), metric: "level_order_e".into(), selector: sel.into() };
+        let q = |printed: &str, sel: &str| quote(printed, "level_order_e", sel);
         assert!(check(&q("1.31", "level numerics.dx=0.0125 at h=2"), &rows).is_ok());
         assert!(check(&q("2.24", "level numerics.dx=0.00625 at h=2"), &rows).is_ok());
         assert!(check(&q("0.50", "level numerics.dx=0.0125 at h=2.4"), &rows).is_ok(), "h=2 is not a prefix match of h=2.4");
