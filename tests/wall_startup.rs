@@ -3,10 +3,12 @@
 //! The total wall force F_z = Σ m_i(a_i + g) (`metrics::wall_load`) against the
 //! column's weight at t = 0 and over the first 0.1 s, and the rise of the particles
 //! that started in the lowest row, for the balanced strength (default) and
-//! SPHysics2D's calibration.
+//! SPHysics2D's calibration; and the vertical support of the column beside the
+//! left wall at t = 0 (`metrics::side_support`), repulsive and Adami walls.
 
 use twophase_sph::case::{build, parse_case};
 use twophase_sph::integrator::Integrator;
+use twophase_sph::metrics::side_support::{lattice_support, LatticeColumns};
 use twophase_sph::metrics::wall_load::{lowest_water, wall_force, weight};
 
 /// A 0.3 m × 0.6 m water column filling a box, Δx = 0.02 m (h = 1.3Δx), no air.
@@ -94,4 +96,34 @@ fn balanced_repulsive_floor_carries_the_weight_at_the_start() {
     assert!(bal.rise_max < 0.1, "balanced row 1 rise: {} Δx", bal.rise_max);
     // SPHysics2D's calibration lifts the row by 0.3 Δx
     assert!(sph.rise_max > 0.2, "sphysics row 1 rise: {} Δx", sph.rise_max);
+}
+
+/// The first column's mean dv_z/dt minus the mid column's at t = 0 [g] (rows 3 Δx
+/// or more from the bottom and the surface), and that difference as the kernel's
+/// truncation alone gives it on the square lattice.
+fn side_support_deficit(sets: &[&str]) -> (f64, f64) {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let case = parse_case(COLUMN, "column.toml", &sets).unwrap();
+    let s = build(&case, "column.toml").unwrap();
+    let (mut p, params) = (s.particles, s.params);
+    let cols = LatticeColumns::of(&p, params.dx, 3.0);
+    let mut integ = Integrator::new(&p, &params);
+    integ.eval(&mut p, &params);
+    let az = |c| cols.means(&p, &integ.rates, c).expect("the column has interior rows").az;
+    let h = params.h / params.dx;
+    ((az(0) - az(cols.mid)) / params.gravity, lattice_support(h, Some(0)) - lattice_support(h, None))
+}
+
+#[test]
+fn a_repulsive_side_wall_holds_the_first_column_up_by_less_than_the_interior_and_an_adami_wall_does_not() {
+    let (repulsive, truncation) = side_support_deficit(&[]);
+    let (adami, _) = side_support_deficit(&["numerics.wall_model=adami"]);
+    eprintln!("first column − mid, dv_z/dt at t = 0: repulsive {repulsive:+.4} g, Adami {adami:+.4} g; kernel truncation {truncation:+.4} g");
+    // a repulsive wall pushes along its normal only: beside a vertical one the
+    // first column lacks the support the columns behind the wall would give, a
+    // fifth of g at h = 1.3 Δx, which is what the run measures
+    assert!(truncation < -0.2, "{truncation}");
+    assert!((repulsive - truncation).abs() < 0.01, "repulsive {repulsive} against the truncation's {truncation}");
+    // Adami's dummy particles carry the extrapolated pressure behind the wall
+    assert!(adami.abs() < 0.01, "Adami {adami}");
 }
