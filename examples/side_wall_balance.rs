@@ -14,9 +14,10 @@
 //!
 //! cargo run --release --example side_wall_balance -- CASE.toml [key=value ...]
 //! e.g. verification/cases/rising_bubble_tank.toml time.end=0.2
-use twophase_sph::case::{build, load_case};
+mod common;
+
 use twophase_sph::integrator::Integrator;
-use twophase_sph::metrics::side_support::{lattice_support, LatticeColumns};
+use twophase_sph::metrics::side_support::{lattice_support, ColumnMeans, LatticeColumns};
 use twophase_sph::particles::Particles;
 
 /// Print interval [s].
@@ -28,19 +29,7 @@ const WALL_COLUMNS: usize = 4;
 const EDGE_ROWS: f64 = 3.0;
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    if args.len() < 2 {
-        eprintln!("usage: side_wall_balance CASE.toml [key=value ...]");
-        std::process::exit(2);
-    }
-    let case = load_case(std::path::Path::new(&args[1]), &args[2..]).unwrap_or_else(|e| {
-        eprintln!("{e}");
-        std::process::exit(2)
-    });
-    let set_up = build(&case, &args[1]).unwrap_or_else(|e| {
-        eprintln!("{e}");
-        std::process::exit(2)
-    });
+    let (case, set_up) = common::case_from_args("side_wall_balance");
     let (mut p, params) = (set_up.particles, set_up.params);
     let (dx, g) = (params.dx, params.gravity);
     let cols = LatticeColumns::of(&p, dx, EDGE_ROWS);
@@ -50,18 +39,21 @@ fn main() {
     println!("{} ({} fluid particles, Δx = {dx} m, h = {} Δx, wall model {:?}); per column from the left wall, rows {EDGE_ROWS} Δx or more from the water's bottom and top: mean dv_z/dt [g] / mean dv_x/dt [g] / mean v_z [m/s]", case.case.name, p.n_fluid, params.h / dx, params.wall_model);
     let labels: Vec<String> = shown.iter().map(|&c| if c == cols.mid { format!("mid ({})", c + 1) } else { format!("column {}", c + 1) }).collect();
     println!("{:>7} {}", "t [s]", labels.iter().map(|l| format!("{l:>30}")).collect::<String>());
-    let row = |p: &Particles, integ: &Integrator| {
-        let cells: String = shown
+    // prints the shown columns' means and returns them (the mid column last)
+    let row = |p: &Particles, integ: &Integrator| -> Vec<Option<ColumnMeans>> {
+        let means: Vec<Option<ColumnMeans>> = shown.iter().map(|&c| cols.means(p, &integ.rates, c)).collect();
+        let cells: String = means
             .iter()
-            .map(|&c| match cols.means(p, &integ.rates, c) {
+            .map(|m| match m {
                 Some(m) => format!("{:>30}", format!("{:+.3} / {:+.3} / {:+.4}", m.az / g, m.ax / g, m.vz)),
                 None => format!("{:>30}", "–"),
             })
             .collect();
         println!("{:>7.3} {cells}", integ.t);
+        means
     };
-    row(&p, &integ);
-    if let (Some(first), Some(mid)) = (cols.means(&p, &integ.rates, 0), cols.means(&p, &integ.rates, cols.mid)) {
+    let means = row(&p, &integ);
+    if let (Some(first), Some(mid)) = (means[0], means[WALL_COLUMNS]) {
         let h = params.h / dx;
         println!("first column − mid at t = 0: {:+.3} g; the kernel's truncation on the square lattice: {:+.3} g", (first.az - mid.az) / g, lattice_support(h, Some(0)) - lattice_support(h, None));
     }

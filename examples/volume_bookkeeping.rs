@@ -8,7 +8,8 @@
 //!
 //! cargo run --release --example volume_bookkeeping -- CASE.toml [key=value ...]
 //! e.g. verification/cases/still_water.toml numerics.dx=0.05 numerics.wall_model=adami
-use twophase_sph::case::{build, load_case};
+mod common;
+
 use twophase_sph::integrator::Integrator;
 use twophase_sph::particles::{Particles, Phase};
 use twophase_sph::physics::shepard::density_filter;
@@ -18,25 +19,7 @@ const REGIONS: [&str; 6] = ["interior", "wall", "interface", "wall+interface", "
 const REPORT_EVERY: f64 = 0.25;
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    if args.len() < 2 {
-        eprintln!("usage: volume_bookkeeping CASE.toml [key=value ...]");
-        std::process::exit(2);
-    }
-    let case = match load_case(std::path::Path::new(&args[1]), &args[2..]) {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("{e}");
-            std::process::exit(2);
-        }
-    };
-    let set_up = match build(&case, &args[1]) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("{e}");
-            std::process::exit(2);
-        }
-    };
+    let (case, set_up) = common::case_from_args("volume_bookkeeping");
     let (mut p, params) = (set_up.particles, set_up.params);
     let mut stepping = params;
     stepping.shepard_period = 0; // the filter is applied here, at the integrator's cadence

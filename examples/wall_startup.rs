@@ -9,7 +9,8 @@
 //!
 //! cargo run --release --example wall_startup -- CASE.toml [key=value ...]
 //! e.g. verification/cases/dam_break_sphysics.toml time.end=0.15
-use twophase_sph::case::{build, load_case};
+mod common;
+
 use twophase_sph::integrator::Integrator;
 use twophase_sph::metrics::wall_load::{lowest_water, wall_force, weight};
 
@@ -17,19 +18,7 @@ use twophase_sph::metrics::wall_load::{lowest_water, wall_force, weight};
 const EVERY: f64 = 0.01;
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    if args.len() < 2 {
-        eprintln!("usage: wall_startup CASE.toml [key=value ...]");
-        std::process::exit(2);
-    }
-    let case = load_case(std::path::Path::new(&args[1]), &args[2..]).unwrap_or_else(|e| {
-        eprintln!("{e}");
-        std::process::exit(2)
-    });
-    let set_up = build(&case, &args[1]).unwrap_or_else(|e| {
-        eprintln!("{e}");
-        std::process::exit(2)
-    });
+    let (case, set_up) = common::case_from_args("wall_startup");
     let (mut p, params) = (set_up.particles, set_up.params);
     let floor = case.wall.iter().flat_map(|w| w.points.iter().map(|q| q[1])).fold(f64::INFINITY, f64::min);
     let z_low = (0..p.n_fluid).map(|i| p.z[i]).fold(f64::INFINITY, f64::min);

@@ -6,7 +6,7 @@
 //! SPHysics2D's calibration; and the vertical support of the column beside the
 //! left wall at t = 0 (`metrics::side_support`), repulsive and Adami walls.
 
-use twophase_sph::case::{build, parse_case};
+use twophase_sph::case::{build, parse_case, Case, Setup};
 use twophase_sph::integrator::Integrator;
 use twophase_sph::metrics::side_support::{lattice_support, LatticeColumns};
 use twophase_sph::metrics::wall_load::{lowest_water, wall_force, weight};
@@ -54,10 +54,16 @@ struct StartUp {
     rise_max: f64,
 }
 
-fn start_up(sets: &[&str]) -> StartUp {
+/// The column with `sets` (`section.key=value`), and its set-up.
+fn column(sets: &[&str]) -> (Case, Setup) {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     let case = parse_case(COLUMN, "column.toml", &sets).unwrap();
-    let s = build(&case, "column.toml").unwrap();
+    let set_up = build(&case, "column.toml").unwrap();
+    (case, set_up)
+}
+
+fn start_up(sets: &[&str]) -> StartUp {
+    let (case, s) = column(sets);
     let (mut p, params) = (s.particles, s.params);
     let g = params.gravity;
     let w = weight(&p, g);
@@ -102,10 +108,10 @@ fn balanced_repulsive_floor_carries_the_weight_at_the_start() {
 /// or more from the bottom and the surface), and that difference as the kernel's
 /// truncation alone gives it on the square lattice.
 fn side_support_deficit(sets: &[&str]) -> (f64, f64) {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let case = parse_case(COLUMN, "column.toml", &sets).unwrap();
-    let s = build(&case, "column.toml").unwrap();
-    let (mut p, params) = (s.particles, s.params);
+    let (mut p, params) = {
+        let s = column(sets).1;
+        (s.particles, s.params)
+    };
     let cols = LatticeColumns::of(&p, params.dx, 3.0);
     let mut integ = Integrator::new(&p, &params);
     integ.eval(&mut p, &params);
