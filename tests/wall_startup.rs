@@ -4,12 +4,17 @@
 //! column's weight at t = 0 and over the first 0.1 s, and the rise of the particles
 //! that started in the lowest row, for the balanced strength (default) and
 //! SPHysics2D's calibration; and the vertical support of the column beside the
-//! left wall at t = 0 (`metrics::side_support`), repulsive and Adami walls.
+//! left wall at t = 0 (`metrics::side_support`), repulsive and Adami walls; and
+//! SPHysics2D's own box at rest against its run of it (`reference_data/`): the
+//! first column's slide down the side walls, column by column.
+
+mod common;
 
 use twophase_sph::case::{build, parse_case, Case, Setup};
 use twophase_sph::integrator::Integrator;
 use twophase_sph::metrics::side_support::{lattice_support, LatticeColumns};
 use twophase_sph::metrics::wall_load::{lowest_water, wall_force, weight};
+use twophase_sph::verify::reference::read_table;
 
 /// A 0.3 m × 0.6 m water column filling a box, Δx = 0.02 m (h = 1.3Δx), no air.
 const COLUMN: &str = r#"
@@ -132,4 +137,54 @@ fn a_repulsive_side_wall_holds_the_first_column_up_by_less_than_the_interior_and
     assert!((repulsive - truncation).abs() < 0.01, "repulsive {repulsive} against the truncation's {truncation}");
     // Adami's dummy particles carry the extrapolated pressure behind the wall
     assert!(adami.abs() < 0.01, "Adami {adami}");
+}
+
+/// SPHysics2D's run of its box at rest: per-column mean v_z [m/s] at its frame times.
+const SPHYSICS_COLUMNS: &str = "reference_data/sphysics2d_v2.2_box_repulsive_columns.csv";
+/// The columns compared: (ours, by index from the left wall; SPHysics2D's header).
+const COMPARED: [(usize, &str); 4] = [(0, "vz_col1 [m/s]"), (1, "vz_col2 [m/s]"), (2, "vz_col3 [m/s]"), (25, "vz_mid_col26 [m/s]")];
+/// Rows left out next to the water's bottom and top [Δx], as in the reference file
+/// (strictly more than 3 rows from the bottom and top rows).
+const BOX_EDGE_ROWS: f64 = 3.5;
+
+#[test]
+fn the_first_column_slides_down_the_side_walls_as_in_sphysics2d() {
+    let file = common::repo_path("verification/cases/sphysics_box.toml");
+    let name = file.display().to_string();
+    let case = parse_case(&std::fs::read_to_string(&file).unwrap(), &name, &[]).unwrap();
+    let s = build(&case, &name).unwrap();
+    let (mut p, params) = (s.particles, s.params);
+    let cols = LatticeColumns::of(&p, params.dx, BOX_EDGE_ROWS);
+    assert_eq!(cols.mid, 25);
+    let refs = read_table(&common::repo_path(SPHYSICS_COLUMNS)).unwrap();
+    let column = |h: &str| refs.column(h).unwrap_or_else(|| panic!("{SPHYSICS_COLUMNS}: no column {h}"));
+    let times = column("t [s]");
+    let theirs: Vec<Vec<f64>> = COMPARED.iter().map(|(_, h)| column(h)).collect();
+    let mut integ = Integrator::new(&p, &params);
+    integ.eval(&mut p, &params);
+    let w = weight(&p, params.gravity);
+    let load_t0 = wall_force(&p, &integ.rates, params.gravity).1 / w;
+    // largest |ours − theirs| per compared column, and the first column's fastest descent
+    let mut diff = [0.0f64; COMPARED.len()];
+    let (mut ours_fastest, mut theirs_fastest) = (0.0f64, 0.0f64);
+    for (k, &t) in times.iter().enumerate().skip(1) {
+        while integ.t < t - 1e-12 {
+            integ.advance(&mut p, &params, t - integ.t);
+        }
+        for (c, &(col, _)) in COMPARED.iter().enumerate() {
+            let vz = cols.means(&p, &integ.rates, col).expect("the column has interior rows").vz;
+            diff[c] = diff[c].max((vz - theirs[c][k]).abs());
+            if c == 0 {
+                ours_fastest = ours_fastest.min(vz);
+                theirs_fastest = theirs_fastest.min(theirs[c][k]);
+            }
+        }
+    }
+    eprintln!("F_z/Mg at t = 0: {load_t0:.3}; first column's fastest descent: ours {ours_fastest:+.4}, SPHysics2D {theirs_fastest:+.4} m/s; largest |ours − SPHysics2D| of mean v_z to t = {:.2} s, columns 1 / 2 / 3 / mid: {diff:.4?} m/s", times[times.len() - 1]);
+    // SPHysics2D's own first column slides: a third of a metre per second at t ≈ 0.16 s
+    assert!(theirs_fastest < -0.3, "SPHysics2D's first column: {theirs_fastest}");
+    // ours follows it column by column, within 2 % of the slide's speed
+    let bound = 0.02 * theirs_fastest.abs();
+    assert!(diff.iter().all(|&d| d < bound), "{diff:?} against {bound}");
+    assert!((ours_fastest / theirs_fastest - 1.0).abs() < 0.02, "ours {ours_fastest}, SPHysics2D {theirs_fastest}");
 }
