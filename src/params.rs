@@ -115,7 +115,8 @@ pub struct WallParams {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum WallStrength {
-    /// A scaled so that the initial lattice's rows in front of a straight wall
+    /// A scaled so that the initial lattice's rows in front of a straight wall,
+    /// the first as high above the floor as the case places it (`case::floor_gap`),
     /// carry exactly the hydrostatic load ρ_0 g h_0 of the still-water depth at rest
     /// (default): no launch at t = 0.
     #[default]

@@ -67,8 +67,22 @@ fn column(sets: &[&str]) -> (Case, Setup) {
     (case, set_up)
 }
 
+/// SPHysics2D's box at rest (`verification/cases/sphysics_box.toml`: first row
+/// 1.0 Δx above the floor) with `sets`, and its set-up.
+fn sphysics_box(sets: &[&str]) -> (Case, Setup) {
+    let file = common::repo_path("verification/cases/sphysics_box.toml");
+    let name = file.display().to_string();
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let case = parse_case(&std::fs::read_to_string(&file).unwrap(), &name, &sets).unwrap();
+    let set_up = build(&case, &name).unwrap();
+    (case, set_up)
+}
+
 fn start_up(sets: &[&str]) -> StartUp {
-    let (case, s) = column(sets);
+    start_up_of(column(sets))
+}
+
+fn start_up_of((case, s): (Case, Setup)) -> StartUp {
     let (mut p, params) = (s.particles, s.params);
     let g = params.gravity;
     let w = weight(&p, g);
@@ -107,6 +121,18 @@ fn balanced_repulsive_floor_carries_the_weight_at_the_start() {
     assert!(bal.rise_max < 0.1, "balanced row 1 rise: {} Δx", bal.rise_max);
     // SPHysics2D's calibration lifts the row by 0.3 Δx
     assert!(sph.rise_max > 0.2, "sphysics row 1 rise: {} Δx", sph.rise_max);
+}
+
+#[test]
+fn the_balanced_floor_carries_the_weight_with_the_first_row_a_whole_spacing_up() {
+    // SPHysics2D's generator puts the first row 1.0 Δx above the floor, not Δx/2:
+    // the balanced strength is calibrated for the row as placed (`case::floor_gap`)
+    let raised = start_up_of(sphysics_box(&["numerics.wall_strength=balanced", "time.end=0.1"]));
+    eprintln!("first row 1.0 Δx up, balanced: F_z/Mg {:.3} at t = 0, {:.3}..{:.3} over 0.1 s, row 1 rise {:.3} Δx", raised.load_t0, raised.load_min, raised.load_max, raised.rise_max);
+    // the same bounds as for the column whose first row is Δx/2 up
+    assert!((raised.load_t0 - 1.0).abs() < 0.10, "F_z/Mg at t = 0: {}", raised.load_t0);
+    assert!(raised.load_min > 0.90 && raised.load_max < 1.10, "F_z/Mg over 0.1 s: {}..{}", raised.load_min, raised.load_max);
+    assert!(raised.rise_max < 0.1, "row 1 rise: {} Δx", raised.rise_max);
 }
 
 /// The first column's mean dv_z/dt minus the mid column's at t = 0 [g] (rows 3 Δx
@@ -149,10 +175,7 @@ const BOX_EDGE_ROWS: f64 = 3.5;
 
 #[test]
 fn the_first_column_slides_down_the_side_walls_as_in_sphysics2d() {
-    let file = common::repo_path("verification/cases/sphysics_box.toml");
-    let name = file.display().to_string();
-    let case = parse_case(&std::fs::read_to_string(&file).unwrap(), &name, &[]).unwrap();
-    let s = build(&case, &name).unwrap();
+    let s = sphysics_box(&[]).1;
     let (mut p, params) = (s.particles, s.params);
     let cols = LatticeColumns::of(&p, params.dx, BOX_EDGE_ROWS);
     assert_eq!(cols.mid, 25);

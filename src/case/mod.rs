@@ -1,6 +1,7 @@
 //! Case files: schema, loading with `--set` overrides, validation, and the
 //! construction of particles and solver parameters.
 
+pub mod floor_gap;
 pub mod hexagonal;
 pub mod load;
 pub mod overrides;

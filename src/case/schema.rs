@@ -350,7 +350,8 @@ pub struct Numerics {
     #[serde(default = "d_wall_model")]
     pub wall_model: crate::params::WallModel,
     /// Calibration of the repulsive wall's strength: "balanced" (default: the
-    /// initial lattice carries exactly the hydrostatic load at rest) or "sphysics"
+    /// initial lattice, its first row as high above the floor as placed, carries
+    /// exactly the hydrostatic load at rest) or "sphysics"
     /// (SPHysics2D's A = 0.01 c²/h as it stands).
     #[serde(default, skip_serializing_if = "is_balanced")]
     pub wall_strength: crate::params::WallStrength,

@@ -9,6 +9,7 @@
 //! for the repulsive model, a band of dummy particles behind it for the Adami
 //! model (`physics::generalized_wall`).
 
+use super::floor_gap::floor_gap;
 use super::hexagonal;
 use super::schema::{Case, FluidBlock, FluidPhase, Shape, Side, WallLine};
 use super::validate::{block_bbox, inside};
@@ -23,6 +24,10 @@ use std::collections::{BTreeMap, HashMap};
 
 /// Mach-number factor of the default water sound speed c_0 = 10·√(g·H).
 pub const SOUND_SPEED_FACTOR: f64 = 10.0;
+
+/// Height of the square lattice's first row above the wall line it starts at [Δx]:
+/// the balanced wall's gap where no floor is found (`floor_gap`).
+const LATTICE_GAP: f64 = 0.5;
 
 /// Everything a run starts from.
 #[derive(Debug, Clone)]
@@ -238,6 +243,16 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
         PhaseConstants { rho0: a.rho0, gamma: a.gamma, beta: beta_a, c0: c0_a, nu: a.nu, diffusivity: a.diffusivity },
     ];
     let wall_depth = n.still_water_depth.unwrap_or(if depth > 0.0 { depth } else { 1.0 });
+    // the balanced repulsive wall's first row: above the floor as placed, else the
+    // lattice's Δx/2 (Adami walls read no κ: theirs stays the lattice's figure, as
+    // their runs have recorded it)
+    let first_row_gap = match n.wall_model {
+        WallModel::Repulsive => {
+            let sites: Vec<(f64, f64)> = pts.iter().map(|q| (q.0, q.1)).collect();
+            floor_gap(&sites, &case.wall, dx).unwrap_or(LATTICE_GAP * dx)
+        }
+        WallModel::Adami => LATTICE_GAP * dx,
+    };
     let params = SolverParams {
         dx,
         h: n.h_factor * dx,
@@ -269,7 +284,7 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
             tangential: n.wall_tangential,
             speed_scale: repulsive_wall::speed_scale(g, wall_depth, c0_w),
             calibration: match n.wall_strength {
-                WallStrength::Balanced => repulsive_wall::balanced_calibration(n.lattice, dx, n.h_factor * dx),
+                WallStrength::Balanced => repulsive_wall::balanced_calibration(n.lattice, dx, n.h_factor * dx, first_row_gap),
                 WallStrength::Sphysics => 1.0,
             },
         },

@@ -29,7 +29,8 @@
 //! lattice's rows in front of a floor carry B = 1.88 (square lattice, h = 1.3Δx)
 //! or 1.42 (staggered) times the hydrostatic load ρ_0 g h_0, so a resting column is
 //! launched at t = 0 (the walls issue). [`Balanced`](crate::params::WallStrength::Balanced) (default)
-//! multiplies the static part of A by κ = 1/B ([`balanced_calibration`]), leaving
+//! multiplies the static part of A by κ = 1/B ([`balanced_calibration`], for the
+//! first row as high above the floor as the case places it), leaving
 //! the rebound's damping s c u⊥/h as SPHysics2D has it; [`Sphysics`](crate::params::WallStrength::Sphysics)
 //! keeps κ = 1. On SPHysics2D's Case 1 (`dam_break_sphysics.toml`) κ = 1 reproduces
 //! SPHysics2D's own run (floor force 1.51 Mg at t = 0, front error 0.22 against
@@ -86,12 +87,13 @@ pub fn speed_scale(gravity: f64, depth: f64, c0_water: f64) -> f64 {
 
 /// κ = 1/B [-] of the balanced strength: B = (1/h) Σ_rows (λ_row/ρ_0) R(ψ_row)/A is
 /// the load, in units of ρ_0 g h_0, that the rows of the initial lattice in front
-/// of a straight wall (first row Δx/2 from it; λ_row the row's mass per unit
-/// length) receive from A = g h_0/h, the strength at rest at s = 1. Square lattice:
-/// rows at (k + ½)Δx of λ = ρ_0Δx; staggered: rows every Δx/2 from Δx/2 of
-/// λ = ½ρ_0Δx. At h = 1.3Δx, B = 1.88 and 1.42: SPHysics2D's calibration pushes a
-/// resting column up with that multiple of its weight.
-pub fn balanced_calibration(lattice: Lattice, dx: f64, h: f64) -> f64 {
+/// of a straight wall (first row `gap` from it, `case::floor_gap`; λ_row the row's
+/// mass per unit length) receive from A = g h_0/h, the strength at rest at s = 1.
+/// Square lattice: rows every Δx of λ = ρ_0Δx; staggered: rows every Δx/2 of
+/// λ = ½ρ_0Δx. With the first row at Δx/2 (the lattice's own placement) and
+/// h = 1.3Δx, B = 1.88 and 1.42: SPHysics2D's calibration pushes a resting column
+/// up with that multiple of its weight. At 1.0Δx (SPHysics2D's generator) B = 0.97.
+pub fn balanced_calibration(lattice: Lattice, dx: f64, h: f64, gap: f64) -> f64 {
     let (pitch, share) = match lattice {
         // the hexagonal lattice is refused with repulsive walls (case::validate);
         // its rows, Δx·0.93 apart, would take the square lattice's figure
@@ -99,7 +101,7 @@ pub fn balanced_calibration(lattice: Lattice, dx: f64, h: f64) -> f64 {
         Lattice::Staggered => (0.5 * dx, 0.5),
     };
     let mut b = 0.0;
-    let mut psi = 0.5 * dx;
+    let mut psi = gap;
     while psi < 2.0 * h {
         b += share * dx * repulsion_shape(psi, h) / h;
         psi += pitch;
@@ -277,15 +279,21 @@ mod tests {
     fn balanced_calibration_matches_the_lattice_sums() {
         let (dx, h) = (0.03, 1.3 * 0.03);
         // B at h = 1.3Δx: 1.877 (square), 1.421 (staggered, h = 1.301Δx as SPHysics2D's 0.92√2)
-        let square = 1.0 / balanced_calibration(Lattice::Square, dx, h);
+        let square = 1.0 / balanced_calibration(Lattice::Square, dx, h, 0.5 * dx);
         assert!((square - 1.877).abs() < 2e-3, "{square}");
-        let stag = 1.0 / balanced_calibration(Lattice::Staggered, dx, 1.301076 * dx);
+        let stag = 1.0 / balanced_calibration(Lattice::Staggered, dx, 1.301076 * dx, 0.5 * dx);
         assert!((stag - 1.421).abs() < 2e-3, "{stag}");
-        // the load on a resting floor, summed row by row, is then exactly ρ_0 g h_0
+        // the load on a resting floor, summed row by row, is then exactly ρ_0 g h_0,
+        // with the first row at Δx/2 and at SPHysics2D's 1.0 Δx
         let (g, h0, rho0) = (9.81, 0.5, 1000.0);
-        let a = balanced_calibration(Lattice::Square, dx, h) * g * h0 / h;
-        let load: f64 = (0..4).map(|k| rho0 * dx * a * repulsion_shape((k as f64 + 0.5) * dx, h)).sum();
-        assert!((load / (rho0 * g * h0) - 1.0).abs() < 1e-12, "{load}");
+        for first in [0.5, 1.0] {
+            let a = balanced_calibration(Lattice::Square, dx, h, first * dx) * g * h0 / h;
+            let load: f64 = (0..4).map(|k| rho0 * dx * a * repulsion_shape((k as f64 + first) * dx, h)).sum();
+            assert!((load / (rho0 * g * h0) - 1.0).abs() < 1e-12, "first row at {first} Δx: {load}");
+        }
+        // SPHysics2D's generator's lattice is nearly balanced by its own calibration
+        let raised = 1.0 / balanced_calibration(Lattice::Square, dx, h, dx);
+        assert!((raised - 0.965).abs() < 2e-3, "{raised}");
     }
 
     #[test]
