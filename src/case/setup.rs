@@ -29,6 +29,12 @@ pub const SOUND_SPEED_FACTOR: f64 = 10.0;
 /// the balanced wall's gap where no floor is found (`floor_gap`).
 const LATTICE_GAP: f64 = 0.5;
 
+/// Largest first-row height above a floor [Δx] at which the fluid rests on it at
+/// t = 0: a fluid higher up (a drop above a floor) is not carried by the floor,
+/// and its balanced wall takes the lattice's gap (a measured gap near 2h would
+/// make κ = 1/B unbounded).
+const MAX_RESTING_GAP: f64 = 1.0;
+
 /// Everything a run starts from.
 #[derive(Debug, Clone)]
 pub struct Setup {
@@ -243,13 +249,13 @@ pub fn build(case: &Case, file: &str) -> Result<Setup> {
         PhaseConstants { rho0: a.rho0, gamma: a.gamma, beta: beta_a, c0: c0_a, nu: a.nu, diffusivity: a.diffusivity },
     ];
     let wall_depth = n.still_water_depth.unwrap_or(if depth > 0.0 { depth } else { 1.0 });
-    // the balanced repulsive wall's first row: above the floor as placed, else the
-    // lattice's Δx/2 (Adami walls read no κ: theirs stays the lattice's figure, as
-    // their runs have recorded it)
+    // the balanced repulsive wall's first row: above the floor as placed where the
+    // fluid rests on it, else the lattice's Δx/2 (Adami walls read no κ: theirs
+    // stays the lattice's figure, as their runs have recorded it)
     let first_row_gap = match n.wall_model {
         WallModel::Repulsive => {
             let sites: Vec<(f64, f64)> = pts.iter().map(|q| (q.0, q.1)).collect();
-            floor_gap(&sites, &case.wall, dx).unwrap_or(LATTICE_GAP * dx)
+            floor_gap(&sites, &case.wall, dx).filter(|&g| g <= MAX_RESTING_GAP * dx).unwrap_or(LATTICE_GAP * dx)
         }
         WallModel::Adami => LATTICE_GAP * dx,
     };
@@ -591,6 +597,22 @@ mod tests {
             let (x, z) = (p.x[w], p.z[w]);
             assert!(x.abs() < 1e-12 || (x - 1.0).abs() < 1e-12 || z.abs() < 1e-12 || (z - 1.0).abs() < 1e-12);
         }
+    }
+
+    /// The balanced repulsive wall's κ: for the first row as placed where the
+    /// water rests on the floor (Δx/2 in the shipped tank, Δx raised by half a
+    /// spacing), the lattice's Δx/2 figure, finite, where it starts far above it.
+    #[test]
+    fn balanced_wall_takes_the_first_row_as_placed_where_it_rests_on_the_floor() {
+        let dx = 0.05;
+        let kappa = |sets: &[&str]| setup(&[&["numerics.dx=0.05"], sets].concat()).params.wall.calibration;
+        let lattice = |first: f64| repulsive_wall::balanced_calibration(Lattice::Square, dx, 1.3 * dx, first * dx);
+        assert_eq!(kappa(&[]), lattice(0.5));
+        assert_eq!(kappa(&["fluid.0.z_min=0.025"]), lattice(1.0));
+        // water 0.3 m above the floor: beyond the wall's reach (2h = 0.13 m)
+        let high = kappa(&["fluid.0.z_min=0.3"]);
+        assert!(high.is_finite());
+        assert_eq!(high, lattice(0.5));
     }
 
     /// An open polyline with a concave vertex: bands continue past the ends, the
