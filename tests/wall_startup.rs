@@ -59,23 +59,25 @@ struct StartUp {
     rise_max: f64,
 }
 
-/// The column with `sets` (`section.key=value`), and its set-up.
-fn column(sets: &[&str]) -> (Case, Setup) {
+/// The case `text` (named `name` in errors) with `sets` (`section.key=value`), and
+/// its set-up.
+fn case_with(text: &str, name: &str, sets: &[&str]) -> (Case, Setup) {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let case = parse_case(COLUMN, "column.toml", &sets).unwrap();
-    let set_up = build(&case, "column.toml").unwrap();
+    let case = parse_case(text, name, &sets).unwrap();
+    let set_up = build(&case, name).unwrap();
     (case, set_up)
+}
+
+/// The column with `sets`, and its set-up.
+fn column(sets: &[&str]) -> (Case, Setup) {
+    case_with(COLUMN, "column.toml", sets)
 }
 
 /// SPHysics2D's box at rest (`verification/cases/sphysics_box.toml`: first row
 /// 1.0 Δx above the floor) with `sets`, and its set-up.
 fn sphysics_box(sets: &[&str]) -> (Case, Setup) {
     let file = common::repo_path("verification/cases/sphysics_box.toml");
-    let name = file.display().to_string();
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let case = parse_case(&std::fs::read_to_string(&file).unwrap(), &name, &sets).unwrap();
-    let set_up = build(&case, &name).unwrap();
-    (case, set_up)
+    case_with(&std::fs::read_to_string(&file).unwrap(), &file.display().to_string(), sets)
 }
 
 fn start_up(sets: &[&str]) -> StartUp {

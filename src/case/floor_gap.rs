@@ -4,7 +4,7 @@
 //! (n_z ≥ 1/√2); the gap is the smallest distance along that normal of a fluid
 //! site whose foot lies on the segment.
 
-use super::schema::{Side, WallLine};
+use super::schema::{segment_frame, WallLine};
 
 /// The gap is rounded to 1/`STEPS_PER_DX` of Δx (an exact power of ten, divided
 /// by, not multiplied with its inverse), so that a lattice placed at (k + ½)Δx
@@ -19,24 +19,20 @@ const FLOOR_COS: f64 = std::f64::consts::FRAC_1_SQRT_2;
 pub fn floor_gap(sites: &[(f64, f64)], walls: &[WallLine], dx: f64) -> Option<f64> {
     let mut gap = f64::INFINITY;
     for wl in walls {
-        let sign = match wl.fluid_side {
-            Side::Left => 1.0,
-            Side::Right => -1.0,
-        };
-        for seg in wl.points.windows(2) {
-            let (a, b) = (seg[0], seg[1]);
-            let (tx, tz) = (b[0] - a[0], b[1] - a[1]);
-            let len = (tx * tx + tz * tz).sqrt();
+        let pts = &wl.points[..];
+        for s in 0..pts.len().saturating_sub(1) {
+            let (a, b) = (pts[s], pts[s + 1]);
+            let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
             if !(len > 0.0) {
                 continue;
             }
-            let (nx, nz) = (-tz / len * sign, tx / len * sign);
+            let ((tx, tz), (nx, nz)) = segment_frame(pts, s, wl.fluid_side.sign());
             if nz < FLOOR_COS {
                 continue;
             }
             for &(x, z) in sites {
                 let (rx, rz) = (x - a[0], z - a[1]);
-                let along = (rx * tx + rz * tz) / len;
+                let along = rx * tx + rz * tz;
                 let height = rx * nx + rz * nz;
                 if (0.0..=len).contains(&along) && height > 0.0 {
                     gap = gap.min(height);
@@ -50,6 +46,7 @@ pub fn floor_gap(sites: &[(f64, f64)], walls: &[WallLine], dx: f64) -> Option<f6
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::case::schema::Side;
 
     fn wall(points: &[[f64; 2]], side: Side) -> WallLine {
         WallLine { points: points.to_vec(), fluid_side: side, free_slip: Vec::new() }

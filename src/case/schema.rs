@@ -216,6 +216,26 @@ pub enum Side {
     Right,
 }
 
+impl Side {
+    /// The factor of a segment's normal (−t_z, t_x)/|t| that turns it to the fluid:
+    /// +1 for fluid on the left of the direction of travel, −1 on the right.
+    pub fn sign(self) -> f64 {
+        match self {
+            Side::Left => 1.0,
+            Side::Right => -1.0,
+        }
+    }
+}
+
+/// Unit tangent and unit normal (to the fluid side `sign`, [`Side::sign`]) of
+/// segment s of the polyline `pts`.
+pub fn segment_frame(pts: &[[f64; 2]], s: usize, sign: f64) -> ((f64, f64), (f64, f64)) {
+    let (a, b) = (pts[s], pts[s + 1]);
+    let (tx, tz) = (b[0] - a[0], b[1] - a[1]);
+    let l = (tx * tx + tz * tz).sqrt();
+    ((tx / l, tz / l), (-tz / l * sign, tx / l * sign))
+}
+
 /// A wall: a polyline of boundary particles at spacing Δb.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -11,7 +11,7 @@
 
 use super::floor_gap::floor_gap;
 use super::hexagonal;
-use super::schema::{Case, FluidBlock, FluidPhase, Shape, Side, WallLine};
+use super::schema::{segment_frame, Case, FluidBlock, FluidPhase, Shape, Side, WallLine};
 use super::validate::{block_bbox, inside};
 use crate::error::{Result, SphError};
 use crate::params::{Lattice, PhaseConstants, SchemeKind, SolverParams, WallModel, WallParams, WallStrength};
@@ -419,14 +419,6 @@ struct Dummy {
     slip: bool,
 }
 
-/// Unit tangent and unit normal (to the fluid side `sign`) of segment s.
-fn segment_frame(pts: &[[f64; 2]], s: usize, sign: f64) -> ((f64, f64), (f64, f64)) {
-    let (a, b) = (pts[s], pts[s + 1]);
-    let (tx, tz) = (b[0] - a[0], b[1] - a[1]);
-    let l = (tx * tx + tz * tz).sqrt();
-    ((tx / l, tz / l), (-tz / l * sign, tx / l * sign))
-}
-
 /// Dummy particles of one polyline for the Adami model (Adami et al. 2012):
 /// behind each segment (away from the fluid), `layers` rows at distances
 /// (k + ½)Δx from the wall line, each row at the positions (q + ½)Δs along the
@@ -443,10 +435,7 @@ fn add_dummy_band(out: &mut Vec<Dummy>, wl: &WallLine, band: DummyBand, file: &s
     let (pts, side) = (&wl.points[..], wl.fluid_side);
     let slip = |s: usize| wl.free_slip.contains(&s);
     let closed = pts.len() > 2 && pts[0] == pts[pts.len() - 1];
-    let sign = match side {
-        Side::Left => 1.0,
-        Side::Right => -1.0,
-    };
+    let sign = side.sign();
     let (dx, layers) = (band.dx, band.layers as i64);
     let depth = |row: i64| (row as f64 + 0.5) * dx;
     let nseg = pts.len() - 1;
@@ -520,10 +509,6 @@ fn push_dummies(p: &mut Particles, dummies: &[Dummy], dx: f64) {
 /// line then has the full tangential partition P(ξ) up to its ends (an averaged
 /// diagonal normal at a corner leaves a weak spot there through which air leaks).
 fn add_wall(p: &mut Particles, pts: &[[f64; 2]], side: Side, db: f64, file: &str, k: usize) -> Result<()> {
-    let sign = match side {
-        Side::Left => 1.0,
-        Side::Right => -1.0,
-    };
     for s in 0..pts.len() - 1 {
         let (a, b) = (pts[s], pts[s + 1]);
         let (tx, tz) = (b[0] - a[0], b[1] - a[1]);
@@ -531,7 +516,7 @@ fn add_wall(p: &mut Particles, pts: &[[f64; 2]], side: Side, db: f64, file: &str
         if !(len > 0.0) {
             return Err(SphError::input(file, format!("wall[{k}].points[{}]", s + 1), "repeats the previous vertex (zero-length segment)"));
         }
-        let (nx, nz) = (-tz / len * sign, tx / len * sign);
+        let (_, (nx, nz)) = segment_frame(pts, s, side.sign());
         let m = ((len / db).round() as usize).max(1);
         for q in 0..=m {
             let f = q as f64 / m as f64;
