@@ -98,7 +98,7 @@ pub struct Integrator {
     rate_scratch: Vec<Rate>,
     /// Rate evaluations by this integrator (not saved in checkpoints).
     pub evaluations: u64,
-    pair_buffer: PairBuffer,
+    pub(crate) pair_buffer: PairBuffer,
     /// Dummy-particle states of the Adami wall model (empty for the repulsive one).
     pub walls: GeneralizedWalls,
     /// Colour, normal and curvature fields (surface tension; empty when σ = 0).
@@ -152,7 +152,6 @@ impl Integrator {
     pub fn new(p: &Particles, params: &SolverParams) -> Self {
         let scheme = Scheme::resolve(params);
         let mut nl = NeighbourList::new(2.0 * params.h, SKIN_FRACTION * params.h);
-        nl.set_mirrored(crate::symmetric_pass::applies(&scheme));
         nl.build(p);
         let n = p.n_fluid;
         let mut walls = GeneralizedWalls::default();
@@ -262,7 +261,6 @@ impl Integrator {
     fn prepare(&mut self, p: &mut Particles, params: &SolverParams) {
         if self.scheme.params != *params {
             self.scheme = Scheme::resolve(params);
-            self.nl.set_mirrored(crate::symmetric_pass::applies(&self.scheme));
             self.fields_fresh = false;
         }
         self.nl.update(p);

@@ -213,8 +213,8 @@ pub fn evaluate_with<S: RateSink>(pairs: &Pairs, aux: &AuxFields, scheme: &Schem
     let params = &scheme.params;
     let walls = WallModels { adami: AdamiWalls { params, states: aux.walls }, mirror: MirrorWalls { params } };
     // each pair's symmetric part once (bit-identical to the pair loop) where the
-    // scheme allows it and the list holds the mirror entries
-    let symmetric = symmetric_pass::applies(scheme) && nl.has_mirrors();
+    // scheme allows it
+    let symmetric = symmetric_pass::applies(scheme);
     let pass = Pass { nl, fields, scheme, symmetric };
     match &scheme.core {
         Core::Paper(c) => pass.with_walls(c, &walls, buf, out, sink),
@@ -322,7 +322,7 @@ mod tests {
         integ.eval(&mut p, &params);
         let symmetric = integ.rates.clone();
         let scheme = Scheme::resolve(&params);
-        assert!(symmetric_pass::applies(&scheme) && integ.nl.has_mirrors(), "the symmetric pass ran");
+        assert!(symmetric_pass::applies(&scheme) && integ.pair_buffer.mirrors().is_current(&integ.nl), "the symmetric pass ran");
         let pairs = Pairs { p: &p, nl: &integ.nl, kernel: &integ.kernel, volume: &integ.volume };
         let fields = Fields { p: &p, volume: &integ.volume, sound: &integ.sound, conc_norm: &integ.conc_norm, interface: Some(&integ.interface), density_gradient: &[] };
         let pass = Pass { nl: pairs.nl, fields, scheme: &scheme, symmetric: false };

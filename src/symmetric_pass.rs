@@ -13,7 +13,7 @@
 //! F_ij = r_ij·∇_iW_ij/(r²+η²) is shared the same way and its rate formed in the
 //! gather (δ-SPH, XSPH and the artificial stress run the pair loop).
 
-use crate::neighbours::NeighbourList;
+use crate::neighbours::{Mirrors, NeighbourList};
 use crate::physics::concentration::SoluteFlux;
 use crate::physics::pair::{Fields, Own, Pair, Sums, WallTerm};
 use crate::physics::paper_pair::PaperPair;
@@ -51,16 +51,23 @@ impl<C> Slots<C> {
 }
 
 /// The pass's pair buffers (kept between evaluations so that a step does not
-/// allocate; only the scheme's core's is filled).
+/// allocate; only the scheme's core's is filled) and the mirror index of the
+/// list it last ran on.
 #[derive(Debug, Clone, Default)]
 pub struct PairBuffer {
     paper: Slots<f64>,
     riemann: Slots<Sides>,
+    mirrors: Mirrors,
 }
 
 impl PairBuffer {
     pub fn heap_bytes(&self) -> usize {
-        self.paper.heap_bytes() + self.riemann.heap_bytes()
+        self.paper.heap_bytes() + self.riemann.heap_bytes() + self.mirrors.heap_bytes()
+    }
+
+    /// The mirror index the pass last read.
+    pub fn mirrors(&self) -> &Mirrors {
+        &self.mirrors
     }
 }
 
@@ -73,8 +80,8 @@ pub trait SharedCore: Sync {
     /// The density-rate term [kg/(m³ s)] and the bracket [Pa/(kg/m³)²] of the
     /// entry (`own`, fluid neighbour `j`); `mirror`: `own` is the pair's j.
     fn side(&self, own: &Own, j: usize, share: &Self::Share, v_dot_grad: f64, mirror: bool, f: &Fields) -> (f64, f64);
-    /// This core's slots in `buf`.
-    fn slots(buf: &mut PairBuffer) -> &mut Slots<Self::Share>;
+    /// This core's slots in `buf`, and its mirror index.
+    fn parts(buf: &mut PairBuffer) -> (&mut Slots<Self::Share>, &mut Mirrors);
 }
 
 /// The paper's pair: the bracket shared, continuity (5) formed per side.
@@ -89,8 +96,8 @@ impl SharedCore for PaperPair {
         let p = f.p;
         (crate::physics::continuity::continuity_term(self.continuity, p.mass[j], own.rho, p.rho[j], v_dot_grad), *bracket)
     }
-    fn slots(buf: &mut PairBuffer) -> &mut Slots<f64> {
-        &mut buf.paper
+    fn parts(buf: &mut PairBuffer) -> (&mut Slots<f64>, &mut Mirrors) {
+        (&mut buf.paper, &mut buf.mirrors)
     }
 }
 
@@ -106,8 +113,8 @@ impl SharedCore for RiemannPair {
         let k = usize::from(mirror);
         (sides.drho[k], sides.bracket[k])
     }
-    fn slots(buf: &mut PairBuffer) -> &mut Slots<Sides> {
-        &mut buf.riemann
+    fn parts(buf: &mut PairBuffer) -> (&mut Slots<Sides>, &mut Mirrors) {
+        (&mut buf.riemann, &mut buf.mirrors)
     }
 }
 
@@ -133,10 +140,10 @@ impl<C: SharedCore> Pass<'_, C> {
     /// The rates of every fluid particle, as `rates::Pass::run` computes them,
     /// into `out` and on through `sink`.
     pub fn run<W: WallTerm, K: RateSink>(&self, walls: &W, buf: &mut PairBuffer, out: &mut [Rate], sink: K) -> K::Report {
-        let slots = C::slots(buf);
+        let (slots, mirrors) = C::parts(buf);
         match self.scheme.terms.1.as_ref() {
-            None => self.with_solute(NoSolute, walls, slots, out, sink),
-            Some(solute) => self.with_solute(solute, walls, slots, out, sink),
+            None => self.with_solute(NoSolute, walls, (slots, mirrors), out, sink),
+            Some(solute) => self.with_solute(solute, walls, (slots, mirrors), out, sink),
         }
     }
 }
@@ -203,12 +210,19 @@ impl<C: SharedCore, S: SoluteGather> Entry<'_, C, S> {
 }
 
 impl<C: SharedCore> Pass<'_, C> {
-    fn with_solute<W: WallTerm, S: SoluteGather, K: RateSink>(&self, solute: S, walls: &W, slots: &mut Slots<C::Share>, out: &mut [Rate], sink: K) -> K::Report {
+    /// The pairs, then the gather. After a list build the mirror index (which
+    /// only the gather reads) is made on one thread while the others start on
+    /// the pairs.
+    fn with_solute<W: WallTerm, S: SoluteGather, K: RateSink>(&self, solute: S, walls: &W, (slots, mirrors): (&mut Slots<C::Share>, &mut Mirrors), out: &mut [Rate], sink: K) -> K::Report {
         let len = self.nl.items().len();
         slots.shared.resize(len, SharedPair::default());
         slots.flux.resize(if S::ON { len } else { 0 }, 0.0);
-        self.pairs(solute, slots);
-        self.gather(solute, walls, slots, out, sink)
+        if mirrors.is_current(self.nl) {
+            self.pairs(solute, slots);
+        } else {
+            rayon::join(|| mirrors.update(self.nl), || self.pairs(solute, slots));
+        }
+        self.gather(solute, walls, slots, mirrors.index(), out, sink)
     }
 
     /// Each pair once, at its entry (i, j) with i < j: the tail of i's fluid row
@@ -253,9 +267,9 @@ impl<C: SharedCore> Pass<'_, C> {
     /// Each particle's sums over its row, in row order: the neighbours below i
     /// (their pair at the mirror entry, ∇W negated), then those above (at the
     /// entry itself); then its walls and body terms.
-    fn gather<W: WallTerm, S: SoluteGather, K: RateSink>(&self, solute: S, walls: &W, buf: &Slots<C::Share>, out: &mut [Rate], sink: K) -> K::Report {
+    fn gather<W: WallTerm, S: SoluteGather, K: RateSink>(&self, solute: S, walls: &W, buf: &Slots<C::Share>, mirrors: &[u32], out: &mut [Rate], sink: K) -> K::Report {
         let Self { nl, fields, scheme, core } = *self;
-        let (phases, mirrors, shared) = (&scheme.params.phases, nl.mirrors(), &buf.shared[..]);
+        let (phases, shared) = (&scheme.params.phases, &buf.shared[..]);
         let entry = Entry { fields, core, flux: &buf.flux, solute };
         sink.drain(out, |i| {
             let own = fields.own(i, phases);

@@ -31,7 +31,6 @@ mod tests {
 
     fn check(p: &Particles, range: f64, skin: f64) {
         let mut nl = NeighbourList::new(range, skin);
-        nl.set_mirrored(true);
         nl.build(p);
         for i in 0..p.n_fluid {
             let bf = neighbours(i, &p.x, &p.z, range + skin);
@@ -42,7 +41,12 @@ mod tests {
             assert_eq!(nf + nl.walls(i).len(), bf.len());
         }
         // every fluid pair (i, j), j < i, knows where (j, i) is
-        let (items, owners, mirrors) = (nl.items(), nl.owners(), nl.mirrors());
+        let mut index = crate::neighbours::Mirrors::default();
+        assert!(!index.is_current(&nl));
+        index.update(&nl);
+        assert!(index.is_current(&nl));
+        let (items, mirrors) = (nl.items(), index.index());
+        let owners: Vec<u32> = (0..p.n_fluid).flat_map(|i| std::iter::repeat_n(i as u32, nl.list(i).len())).collect();
         let mut mirrored = 0;
         for k in 0..items.len() {
             let (i, j) = (owners[k], items[k]);
@@ -56,13 +60,15 @@ mod tests {
         }
         let fluid: usize = (0..p.n_fluid).map(|i| nl.fluid(i).len()).sum();
         assert_eq!(2 * mirrored, fluid, "half the fluid entries are mirrors");
-        // mirrors switched on after a build are those of a mirrored build
-        let mut late = NeighbourList::new(range, skin);
+        // a new build (a clone's too) makes the index stale; updated, it is that build's
+        let mut late = nl.clone();
+        assert!(index.is_current(&late));
         late.build(p);
-        assert!(!late.has_mirrors());
-        late.set_mirrored(true);
-        assert!(late.has_mirrors());
-        assert_eq!(late.mirrors(), nl.mirrors());
+        assert!(!index.is_current(&late) && !index.is_current(&NeighbourList::new(range, skin)));
+        let before = index.index().to_vec();
+        index.update(&late);
+        assert!(index.is_current(&late) && !index.is_current(&nl));
+        assert_eq!(index.index(), &before[..]);
     }
 
     #[test]

@@ -119,12 +119,17 @@ impl CellList {
         cz * self.nx + cx
     }
 
-    /// Call `f(j)` for every point j with |r − r_j|² < r2 (including the query point
-    /// itself if it is in the set), cell by cell of the 3×3 block, each cell's points
-    /// in `items` order. `r2` must not exceed size². The points are those of the
-    /// last [`Self::build`].
+    /// Append to `out` every point j ≠ `skip` with |r − r_j|² < r2, cell by cell
+    /// of the 3×3 block, each cell's points in `items` order (the query point
+    /// itself is included unless it is `skip`). `r2` must not exceed size². The
+    /// points are those of the last [`Self::build`].
+    ///
+    /// Each row's candidates are copied into `out` unconditionally and kept by
+    /// advancing its length by the test's outcome, so the loop has no branch on
+    /// the distance (about a third of the candidates pass, at random places,
+    /// which a branch mispredicts).
     #[inline]
-    pub fn neighbours_of(&self, xq: f64, zq: f64, r2: f64, mut f: impl FnMut(u32)) {
+    pub fn append_neighbours(&self, xq: f64, zq: f64, r2: f64, skip: u32, out: &mut Vec<u32>) {
         debug_assert!(r2 <= self.size * self.size * (1.0 + 1e-12));
         let (cx, cz) = self.cell_coords(xq, zq);
         let (x_lo, x_hi) = (cx.saturating_sub(1), (cx + 1).min(self.nx - 1));
@@ -133,13 +138,17 @@ impl CellList {
             // the row's cells x_lo..=x_hi are adjacent in `items`
             let from = self.start[kz * self.nx + x_lo] as usize;
             let to = self.start[kz * self.nx + x_hi + 1] as usize;
-            for k in from..to {
+            let kept = out.len();
+            out.resize(kept + (to - from), 0);
+            let room = &mut out[kept..];
+            let mut n = 0;
+            for (k, &j) in (from..to).zip(&self.items[from..to]) {
                 let dx = xq - self.item_x[k];
                 let dz = zq - self.item_z[k];
-                if dx * dx + dz * dz < r2 {
-                    f(self.items[k]);
-                }
+                room[n] = j;
+                n += usize::from((dx * dx + dz * dz < r2) & (j != skip));
             }
+            out.truncate(kept + n);
         }
     }
 }
@@ -155,12 +164,19 @@ mod tests {
         assert!(c.nx * c.nz <= CELLS_PER_POINT * x.len() + MIN_CELLS);
         for i in 0..x.len() {
             let mut got = Vec::new();
-            c.neighbours_of(x[i], z[i], r * r, |j| got.push(j));
+            c.append_neighbours(x[i], z[i], r * r, u32::MAX, &mut got);
             got.sort_unstable();
             let want: Vec<u32> = (0..x.len() as u32)
                 .filter(|&j| (x[i] - x[j as usize]).powi(2) + (z[i] - z[j as usize]).powi(2) < r * r)
                 .collect();
             assert_eq!(got, want, "point {i}");
+            // appended after what `out` holds, the point itself left out when skipped
+            let mut kept = vec![7, 7];
+            c.append_neighbours(x[i], z[i], r * r, i as u32, &mut kept);
+            kept[2..].sort_unstable();
+            let others: Vec<u32> = want.iter().copied().filter(|&j| j as usize != i).collect();
+            assert_eq!(kept[..2], [7, 7], "point {i}");
+            assert_eq!(kept[2..], others[..], "point {i}");
         }
     }
 

@@ -12,16 +12,22 @@
 
 pub mod brute_force;
 pub mod cell_list;
+pub mod mirrors;
 pub mod pair_kernel;
 pub mod reorder;
 
 pub use cell_list::CellList;
+pub use mirrors::{Mirrors, NO_MIRROR};
 pub use pair_kernel::PairKernel;
 
 use crate::memory::{vec_bytes, HeapBytes};
 use crate::particles::Particles;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Source of [`NeighbourList::build_id`]s, unique within the process.
+static BUILD_IDS: AtomicU64 = AtomicU64::new(1);
 
 /// What a neighbour list carries from one step to the next: the fluid positions
 /// at its last build (the list is a function of them and of the fixed wall
@@ -42,9 +48,6 @@ pub struct NeighbourState {
 /// built its lists in two tasks of 2048 and 163 particles).
 pub const BUILD_CHUNK: usize = 256;
 
-/// [`NeighbourList::mirrors`] of an entry that has none.
-pub const NO_MIRROR: u32 = u32::MAX;
-
 /// Per-fluid-particle neighbour lists, stored contiguously (compressed rows):
 /// the list of fluid particle i is `items[start[i]..start[i+1]]`, its fluid part
 /// ending at `fluid_end[i]`.
@@ -53,15 +56,8 @@ pub struct NeighbourList {
     start: Vec<u32>,
     fluid_end: Vec<u32>,
     items: Vec<u32>,
-    /// The fluid particle whose list holds each entry of `items`.
-    owner: Vec<u32>,
-    /// Per entry (i, j) of a fluid neighbour j < i: the index of the entry (j, i)
-    /// in j's list; [`NO_MIRROR`] for every other entry.
-    mirror: Vec<u32>,
-    cursor: Vec<u32>,
-    /// Whether builds fill [`Self::mirrors`] (only the symmetric force pass reads
-    /// them; [`Self::set_mirrored`]).
-    mirrored: bool,
+    /// Which build made the present lists ([`Self::build_id`]).
+    build_id: u64,
     /// Search radius used [m].
     pub radius: f64,
     /// Skin [m] = radius − interaction range.
@@ -98,11 +94,7 @@ impl NeighbourList {
             lens.clear();
             for i in c * BUILD_CHUNK..((c + 1) * BUILD_CHUNK).min(n) {
                 let first = items.len();
-                cells.neighbours_of(p.x[i], p.z[i], r2, |j| {
-                    if j as usize != i {
-                        items.push(j);
-                    }
-                });
+                cells.append_neighbours(p.x[i], p.z[i], r2, i as u32, items);
                 let list = &mut items[first..];
                 list.sort_unstable();
                 let nf = list.partition_point(|&j| (j as usize) < n);
@@ -112,52 +104,22 @@ impl NeighbourList {
         self.start.clear();
         self.fluid_end.clear();
         self.items.clear();
-        self.owner.clear();
         self.start.push(0);
-        for (c, (items, lens)) in self.chunks[..n_chunks].iter().enumerate() {
-            for (k, &(len, nf)) in lens.iter().enumerate() {
+        for (items, lens) in &self.chunks[..n_chunks] {
+            for &(len, nf) in lens {
                 let s = *self.start.last().unwrap_or(&0);
                 self.fluid_end.push(s + nf);
                 self.start.push(s + len);
-                self.owner.extend(std::iter::repeat_n((c * BUILD_CHUNK + k) as u32, len as usize));
             }
             self.items.extend_from_slice(items);
         }
-        if self.mirrored {
-            self.build_mirrors(n);
-        } else {
-            self.mirror.clear();
-        }
+        self.build_id = BUILD_IDS.fetch_add(1, Ordering::Relaxed);
         self.x_ref.clear();
         self.x_ref.extend_from_slice(&p.x[..n]);
         self.z_ref.clear();
         self.z_ref.extend_from_slice(&p.z[..n]);
         self.builds += 1;
         self.moved = None;
-    }
-
-    /// [`Self::mirror`] of every entry, by one pass over the lists: they are
-    /// symmetric (j is in i's list exactly when i is in j's, the test
-    /// |r_i − r_j|² < radius² being exact under the swap) and each fluid part
-    /// ascending, so visiting the rows j = 0, 1, … in turn meets the entries (j, i),
-    /// j < i, in the order in which i's list holds (i, j).
-    fn build_mirrors(&mut self, n: usize) {
-        self.mirror.clear();
-        self.mirror.resize(self.items.len(), NO_MIRROR);
-        // next unfilled entry (i, j < i) of each row
-        self.cursor.clear();
-        self.cursor.extend_from_slice(&self.start[..n]);
-        for j in 0..n {
-            for k in self.start[j]..self.fluid_end[j] {
-                let i = self.items[k as usize] as usize;
-                if i > j {
-                    let c = &mut self.cursor[i];
-                    debug_assert_eq!(self.items[*c as usize] as usize, j, "neighbour lists are symmetric");
-                    self.mirror[*c as usize] = k;
-                    *c += 1;
-                }
-            }
-        }
     }
 
     /// The state to save (see [`NeighbourState`]).
@@ -247,30 +209,11 @@ impl NeighbourList {
     pub fn items(&self) -> &[u32] {
         &self.items
     }
-    /// The fluid particle owning each entry of [`Self::items`].
-    pub fn owners(&self) -> &[u32] {
-        &self.owner
-    }
-    /// Per entry of [`Self::items`]: for (i, j) with j a fluid neighbour below i,
-    /// the index of (j, i); [`NO_MIRROR`] otherwise.
-    pub fn mirrors(&self) -> &[u32] {
-        &self.mirror
-    }
-    /// Whether [`Self::mirrors`] holds the present lists' mirrors.
-    pub fn has_mirrors(&self) -> bool {
-        self.mirrored && self.mirror.len() == self.items.len()
-    }
-    /// Fill [`Self::mirrors`] at every build from now on (and now, for the present
-    /// lists), or stop filling them.
-    pub fn set_mirrored(&mut self, on: bool) {
-        if on && !self.mirrored && !self.fluid_end.is_empty() {
-            self.mirrored = true;
-            self.build_mirrors(self.fluid_end.len());
-        }
-        self.mirrored = on;
-        if !on {
-            self.mirror.clear();
-        }
+    /// Which build made the present lists: unique within the process (0 before
+    /// the first build), so that what is derived from them ([`Mirrors`]) can tell
+    /// whether it is current.
+    pub fn build_id(&self) -> u64 {
+        self.build_id
     }
     /// Number of fluid particles the lists are for.
     pub fn len(&self) -> usize {
@@ -314,6 +257,6 @@ impl SkinTest<'_> {
 impl HeapBytes for NeighbourList {
     fn heap_bytes(&self) -> usize {
         let chunks: usize = self.chunks.iter().map(|(a, b)| vec_bytes(a) + vec_bytes(b)).sum();
-        vec_bytes(&self.start) + vec_bytes(&self.fluid_end) + vec_bytes(&self.items) + vec_bytes(&self.owner) + vec_bytes(&self.mirror) + vec_bytes(&self.cursor) + vec_bytes(&self.x_ref) + vec_bytes(&self.z_ref) + self.cells.heap_bytes() + chunks + vec_bytes(&self.chunks)
+        vec_bytes(&self.start) + vec_bytes(&self.fluid_end) + vec_bytes(&self.items) + vec_bytes(&self.x_ref) + vec_bytes(&self.z_ref) + self.cells.heap_bytes() + chunks + vec_bytes(&self.chunks)
     }
 }

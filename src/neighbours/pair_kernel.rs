@@ -12,6 +12,9 @@ use crate::memory::{vec_bytes, HeapBytes};
 use crate::particles::Particles;
 use rayon::prelude::*;
 
+/// Fluid particles whose rows one task of [`PairKernel::compute`] fills.
+const TASK_ROWS: usize = 64;
+
 /// F and W per neighbour-list entry.
 #[derive(Debug, Clone, Default)]
 pub struct PairKernel {
@@ -23,12 +26,12 @@ pub struct PairKernel {
 
 impl PairKernel {
     /// Compute F (and W when `with_w`) for every fluid–fluid entry of `nl` at the
-    /// current positions.
+    /// current positions, in tasks of [`TASK_ROWS`] rows, each owning its rows'
+    /// run of entries.
     pub fn compute(&mut self, p: &Particles, nl: &NeighbourList, h: f64, with_w: bool) {
-        let (items, owner, n) = (nl.items(), nl.owners(), p.n_fluid);
+        let (len, n) = (nl.items().len(), p.n_fluid);
         let r_max2 = (SUPPORT * h) * (SUPPORT * h);
-        let r_of = |k: usize| {
-            let (i, j) = (owner[k] as usize, items[k] as usize);
+        let r_of = |i: usize, j: usize| {
             if j >= n {
                 return None;
             }
@@ -37,16 +40,34 @@ impl PairKernel {
             (r2 < r_max2).then(|| r2.sqrt())
         };
         let grad = GradFactor::new(h);
-        self.f.resize(items.len(), 0.0);
+        self.f.resize(len, 0.0);
         if with_w {
-            self.w.resize(items.len(), 0.0);
-            (&mut self.f, &mut self.w).into_par_iter().enumerate().for_each(|(k, (f, w))| {
-                (*f, *w) = r_of(k).map_or((0.0, 0.0), |r| (grad.at(r), Wendland::w(r, h)));
-            });
+            self.w.resize(len, 0.0);
         } else {
             self.w.clear();
-            self.f.par_iter_mut().enumerate().for_each(|(k, f)| *f = r_of(k).map_or(0.0, |r| grad.at(r)));
         }
+        let mut tasks = Vec::with_capacity(n.div_ceil(TASK_ROWS));
+        let (mut rest_f, mut rest_w, mut at) = (&mut self.f[..], &mut self.w[..], 0);
+        for first in (0..n).step_by(TASK_ROWS) {
+            let end = nl.offset((first + TASK_ROWS).min(n));
+            let (f, tail_f) = std::mem::take(&mut rest_f).split_at_mut(end - at);
+            let (w, tail_w) = std::mem::take(&mut rest_w).split_at_mut(if with_w { end - at } else { 0 });
+            tasks.push((first, f, w));
+            (rest_f, rest_w, at) = (tail_f, tail_w, end);
+        }
+        tasks.into_par_iter().for_each(|(first, f, w)| {
+            let base = nl.offset(first);
+            for i in first..(first + TASK_ROWS).min(n) {
+                let off = nl.offset(i) - base;
+                for (t, &j) in nl.list(i).iter().enumerate() {
+                    let r = r_of(i, j as usize);
+                    f[off + t] = r.map_or(0.0, |r| grad.at(r));
+                    if with_w {
+                        w[off + t] = r.map_or(0.0, |r| Wendland::w(r, h));
+                    }
+                }
+            }
+        });
     }
 
     /// F of fluid particle i's fluid neighbours, aligned with `nl.fluid(i)`.
