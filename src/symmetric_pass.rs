@@ -231,15 +231,8 @@ impl<C: SharedCore> Pass<'_, C> {
         let Self { nl, fields, scheme, core } = *self;
         let (phases, n) = (&scheme.params.phases, fields.p.n_fluid);
         let (h, eta2) = (scheme.params.h, scheme.eta2);
-        let mut tasks = Vec::with_capacity(n.div_ceil(TASK_ROWS));
-        let (mut rest, mut rest_flux, mut at) = (&mut buf.shared[..], &mut buf.flux[..], 0);
-        for first in (0..n).step_by(TASK_ROWS) {
-            let end = nl.offset((first + TASK_ROWS).min(n));
-            let (slots, tail) = std::mem::take(&mut rest).split_at_mut(end - at);
-            let (flux, flux_tail) = std::mem::take(&mut rest_flux).split_at_mut(if S::ON { end - at } else { 0 });
-            tasks.push((first, slots, flux));
-            (rest, rest_flux, at) = (tail, flux_tail, end);
-        }
+        // the flux's slots are empty unless S::ON (`with_solute`)
+        let tasks = nl.row_tasks(TASK_ROWS, &mut buf.shared[..], &mut buf.flux[..]);
         tasks.into_par_iter().for_each(|(first, slots, flux)| {
             let base = nl.offset(first);
             for i in first..(first + TASK_ROWS).min(n) {

@@ -60,6 +60,18 @@ mod tests {
         }
         let fluid: usize = (0..p.n_fluid).map(|i| nl.fluid(i).len()).sum();
         assert_eq!(2 * mirrored, fluid, "half the fluid entries are mirrors");
+        // per-entry buffers cut into tasks of 3 rows: each task's slots are its rows'
+        // entries, in order; an empty buffer stays empty
+        let (mut a, mut b) = (vec![0u8; items.len()], Vec::<u8>::new());
+        let tasks = nl.row_tasks(3, &mut a, &mut b);
+        assert_eq!(tasks.len(), p.n_fluid.div_ceil(3));
+        let mut at = 0;
+        for (first, ta, tb) in &tasks {
+            assert_eq!((nl.offset(*first), ta.len()), (at, nl.offset((first + 3).min(p.n_fluid)) - at));
+            assert!(tb.is_empty());
+            at += ta.len();
+        }
+        assert_eq!(at, items.len());
         // a new build (a clone's too) makes the index stale; updated, it is that build's
         let mut late = nl.clone();
         assert!(index.is_current(&late));

@@ -215,6 +215,25 @@ impl NeighbourList {
     pub fn build_id(&self) -> u64 {
         self.build_id
     }
+    /// Per-entry buffers `a` and `b` (each empty or one slot per entry of
+    /// [`Self::items`]) cut into the runs of consecutive tasks of `rows` fluid
+    /// particles: (the task's first particle, its rows' slots of `a`, of `b`),
+    /// disjoint, so that parallel tasks fill them.
+    pub fn row_tasks<'a, A, B>(&self, rows: usize, mut a: &'a mut [A], mut b: &'a mut [B]) -> Vec<(usize, &'a mut [A], &'a mut [B])> {
+        let n = self.len();
+        let mut tasks = Vec::with_capacity(n.div_ceil(rows));
+        let mut at = 0;
+        for first in (0..n).step_by(rows) {
+            let end = self.offset((first + rows).min(n));
+            let run = |len: usize| if len == 0 { 0 } else { end - at };
+            let (ka, kb) = (run(a.len()), run(b.len()));
+            let (ta, rest_a) = std::mem::take(&mut a).split_at_mut(ka);
+            let (tb, rest_b) = std::mem::take(&mut b).split_at_mut(kb);
+            tasks.push((first, ta, tb));
+            (a, b, at) = (rest_a, rest_b, end);
+        }
+        tasks
+    }
     /// Number of fluid particles the lists are for.
     pub fn len(&self) -> usize {
         self.fluid_end.len()

@@ -46,15 +46,8 @@ impl PairKernel {
         } else {
             self.w.clear();
         }
-        let mut tasks = Vec::with_capacity(n.div_ceil(TASK_ROWS));
-        let (mut rest_f, mut rest_w, mut at) = (&mut self.f[..], &mut self.w[..], 0);
-        for first in (0..n).step_by(TASK_ROWS) {
-            let end = nl.offset((first + TASK_ROWS).min(n));
-            let (f, tail_f) = std::mem::take(&mut rest_f).split_at_mut(end - at);
-            let (w, tail_w) = std::mem::take(&mut rest_w).split_at_mut(if with_w { end - at } else { 0 });
-            tasks.push((first, f, w));
-            (rest_f, rest_w, at) = (tail_f, tail_w, end);
-        }
+        // W's slots are empty unless `with_w`
+        let tasks = nl.row_tasks(TASK_ROWS, &mut self.f[..], &mut self.w[..]);
         tasks.into_par_iter().for_each(|(first, f, w)| {
             let base = nl.offset(first);
             for i in first..(first + TASK_ROWS).min(n) {
